@@ -15,6 +15,9 @@ option(FRACTURE_BUILD_EXAMPLES "Build fracture_tool and the examples" ${FRACTURE
 option(FRACTURE_BUILD_BENCH "Build the benchmark executables" OFF)
 option(FRACTURE_WITH_CHOLMOD "Provide fracture::cholmod (SuiteSparse CHOLMOD, GPL parts)" ON)
 option(FRACTURE_WITH_OPENVDB "Provide fracture::openvdb (surface -> tet mesher)" ON)
+option(FRACTURE_WITH_BULLET "Build the Bullet adapter fracture::bullet" ON)
+option(FRACTURE_BULLET_DOUBLE "Use Bullet's double-precision build (bullet-float64) instead of float" OFF)
+option(FRACTURE_WITH_ODE "Build the ODE adapter fracture::ode" ON)
 option(FRACTURE_REQUIRE_ALL_BACKENDS "A missing optional dependency is a configure error" OFF)
 option(FRACTURE_INSTALL "Generate the install rules" ${FRACTURE_TOP_LEVEL})
 
@@ -48,6 +51,9 @@ if(FRACTURE_HAVE_OPENVDB)
   target_compile_definitions(fracture_openvdb INTERFACE FRACTURE_HAS_OPENVDB=1)
   list(APPEND FRACTURE_COMPONENTS openvdb)
 endif()
+# Engine adapters: compiled libraries (fracture::bullet, fracture::ode), each in its directory.
+add_subdirectory(adapters)
+
 message(STATUS "fracture: components available: core ${FRACTURE_COMPONENTS}")
 
 if(FRACTURE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

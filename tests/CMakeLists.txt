@@ -143,3 +143,11 @@ if(TARGET fracture_tool)
   fracture_tool_test(fracture_bad_toughness 2 "\"error\": \"--Gc"
     fracture ${FRACTURE_ASSETS_DIR}/spot.obj --material glass --point 0 0 -1 --impulse 0 0 3 --Gc -5)
 endif()
+
+# Engine adapters, against the real engines (no mocks).
+if(TARGET fracture::bullet AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bullet/CMakeLists.txt)
+  add_subdirectory(bullet)
+endif()
+if(TARGET fracture::ode AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ode/CMakeLists.txt)
+  add_subdirectory(ode)
+endif()
