@@ -28,6 +28,7 @@ fracture_add_test_executable(fracture_tests
   split/test_tet_split.cpp
   fracture/test_fracture_body.cpp
   fracture/test_build_pieces.cpp
+  fracture/test_convex_parts.cpp
   mesh/test_make_tet_mesh.cpp
   mesh/test_check_surface.cpp
   mesh/test_io_obj.cpp

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include "fracture/mesh/tet_mesh.hpp"
+#include "fracture/mesh/tri_mesh.hpp"
 
 namespace fracture {
 
@@ -77,6 +78,21 @@ MassProperties<Scalar> mass_properties(const TetMesh<Scalar>& mesh, double densi
   for (int t = 0; t < mesh.num_tets(); ++t)
     moments.add(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
                 mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose());
+  return moments.finish(density);
+}
+
+/// Mass properties of the solid bounded by the closed, outward-oriented surface `surface`
+/// (divergence theorem: the signed tets joining one vertex to every face; Mirtich 1996), filled
+/// with density rho (kg/m^3). The same accumulator as mass_properties, so both agree exactly on
+/// a tet mesh and its boundary.
+template <class Scalar>
+MassProperties<Scalar> surface_mass_properties(const TriMesh<Scalar>& surface, double density) {
+  MassMoments<Scalar> moments;
+  if (surface.num_faces() == 0) return moments.finish(density);
+  const Eigen::Matrix<Scalar, 3, 1> apex = surface.vertices.row(0).transpose();
+  for (int f = 0; f < surface.num_faces(); ++f)
+    moments.add(apex, surface.vertices.row(surface.faces(f, 0)).transpose(), surface.vertices.row(surface.faces(f, 1)).transpose(),
+                surface.vertices.row(surface.faces(f, 2)).transpose());
   return moments.finish(density);
 }
 

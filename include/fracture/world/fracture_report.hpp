@@ -1,0 +1,78 @@
+#pragma once
+// What FractureSystem::update() did in one step: the fracture events (which body broke into which
+// bodies, the energies and the time each phase took), impacts that did not break a body, and
+// every budget that stopped something.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fracture/fracture_body.hpp"
+#include "fracture/world/world.hpp"
+
+namespace fracture {
+
+/// One piece of a fracture event as it entered the world.
+struct PieceBody {
+  BodyId id;               ///< its body in the World
+  bool breakable = false;  ///< it can break again (prepared lazily, when first hit hard enough)
+  /// Maps the parent's rest frame (the frame of FractureEvent::result's meshes) to the piece's
+  /// body frame (centre of mass at the origin, principal axes): render its surface with
+  /// body_from_rest, then the body's world pose.
+  Eigen::Isometry3d body_from_rest = Eigen::Isometry3d::Identity();
+};
+
+/// Wall-clock time of one fracture event by phase (ms).
+struct FractureTimings {
+  double prepare = 0;   ///< lazy preparation of a piece hit for the first time (0 if it was ready)
+  double load = 0;      ///< contact load (make_impact_load)
+  double solve = 0;     ///< quasi-static solve and strain energy
+  double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
+  double world = 0;     ///< collision parts, removing the body and creating the pieces
+  double total = 0;
+};
+
+/// A body that broke.
+struct FractureEvent {
+  BodyId parent;
+  int depth = 0;                     ///< 0: a registered body; 1: a piece of one; ...
+  std::vector<PieceBody> pieces;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();        ///< total impulse the body received in the step (N·s)
+  Eigen::Vector3d impact_point = Eigen::Vector3d::Zero();   ///< impulse-weighted contact point (m)
+  double speed_change = 0;           ///< |impulse| / mass (m/s)
+  double contact_time = 0;           ///< t_c of the strongest contact (s)
+  double strain_energy_uncapped = 0; ///< E_S of the quasi-static solve (J)
+  double kinetic_energy_removed = 0; ///< this body's share of the kinetic energy the collision removed (J)
+  double strain_energy = 0;          ///< E_S after the energy cap (J)
+  double fracture_energy = 0;        ///< E_F = Gc A_F (J)
+  int points = 0;                    ///< fracture points
+  bool points_budget_reached = false;
+  std::uint64_t hash = 0;            ///< hash_pieces of the result: same inputs, same seed, same hash
+  std::uint64_t seed = 0;            ///< the seed the event used
+  FractureTimings ms;
+  std::shared_ptr<const FractureResult<double>> result;  ///< the pieces' meshes and surfaces (parent's rest frame), velocities, mass
+};
+
+/// An impact above the threshold that did not break its body.
+struct UnbrokenImpact {
+  BodyId body;
+  double speed_change = 0;   ///< (m/s)
+  double strain_energy = 0;  ///< after the cap (J)
+  std::string reason;
+};
+
+/// The outcome of one FractureSystem::update().
+struct StepReport {
+  int contact_events = 0;    ///< contact points read from the World
+  int impacts = 0;           ///< bodies whose impulse crossed the threshold
+  std::vector<FractureEvent> events;
+  std::vector<UnbrokenImpact> unbroken;
+  std::vector<BodyId> prepared;       ///< bodies whose preparation finished this step (now breakable)
+  std::vector<std::string> budgets;   ///< every budget that was reached, with what it stopped
+  std::vector<std::string> errors;    ///< failures (bad input found late); the body involved stays unbreakable
+  double ms = 0;                      ///< all of update() (ms)
+};
+
+}  // namespace fracture
