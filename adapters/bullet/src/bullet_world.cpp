@@ -1,0 +1,453 @@
+#include "fracture/bullet/bullet_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <LinearMath/btAabbUtil2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+static_assert(sizeof(btScalar) == FRACTURE_BULLET_SCALAR_BYTES,
+              "Bullet's btScalar does not match the Bullet build this adapter links (BT_USE_DOUBLE_PRECISION)");
+
+namespace fracture::bullet {
+namespace {
+
+constexpr std::uint32_t kNone = ~std::uint32_t(0);
+
+btVector3 to_bt(const Eigen::Vector3d& v) { return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())}; }
+Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// btDynamicsWorld keeps its post-tick callback protected and has no getter; a pointer to the
+// member taken through a derived class reads it (the standard, well-defined idiom).
+struct TickCallbackAccess : btDynamicsWorld {
+  static btInternalTickCallback post_tick(const btDynamicsWorld& w) {
+    return w.*(&TickCallbackAccess::m_internalTickCallback);
+  }
+};
+
+// The worlds currently wrapped: the tick callback has only the world pointer to find its adapter
+// (the world user info belongs to the user and is left alone). Looked up once per substep.
+std::mutex registry_mutex;
+std::vector<std::pair<const btDynamicsWorld*, BulletWorld::Impl*>> registry;
+
+struct OwnedWorld {  // declaration order = construction order; destroyed in reverse (world first)
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+};
+
+struct Slot {
+  btRigidBody* body = nullptr;   // nullptr: free
+  std::uint32_t generation = 1;  // of the live body, or of the next one when free
+  std::uint64_t group = 0;
+  // Owned resources (empty for adopted bodies); the body is destroyed first.
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // the body's shape last (after its children)
+  std::unique_ptr<btMotionState> motion;
+  std::unique_ptr<btRigidBody> owned_body;
+};
+
+struct BlockedPair {
+  BodyId older, newer;  // the newer body ignores the older (one side is enough for Bullet)
+};
+
+struct Group {
+  std::uint32_t live = 0;        // bodies of the group alive
+  std::uint64_t birth_tick = 0;  // substep count when its first live body was created
+};
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  std::unique_ptr<OwnedWorld> owned;  // declared first: destroyed after everything else
+  btDiscreteDynamicsWorld& world;
+  btInternalTickCallback user_tick = nullptr;
+  bool hooked = false;
+  BodySettings settings;
+  std::string error;
+
+  std::vector<Slot> slots;
+  std::vector<std::uint32_t> free_slots;
+  std::unordered_map<const btCollisionObject*, std::uint32_t> slot_of;
+
+  std::vector<ContactEvent> events;
+  int substep = 0;          // substeps since the last clear
+  std::uint64_t ticks = 0;  // substeps since construction
+  double last_dt = 0;       // of the last substep (s), 0 before any
+  double configured_dt = 1.0 / 60;
+
+  std::unordered_map<std::uint64_t, Group> groups;
+  std::vector<BodyId> young;  // bodies created since the last substep with a sibling group
+  std::vector<BlockedPair> blocked;
+
+  Impl(btDiscreteDynamicsWorld& w, std::unique_ptr<OwnedWorld> o) : owned(std::move(o)), world(w) {
+    std::lock_guard<std::mutex> lock(registry_mutex);
+    for (const auto& entry : registry)
+      if (entry.first == &world) {
+        error = "another BulletWorld already wraps this btDiscreteDynamicsWorld";
+        return;
+      }
+    registry.emplace_back(&world, this);
+    user_tick = TickCallbackAccess::post_tick(world);
+    world.setInternalTickCallback(&Impl::on_tick, world.getWorldUserInfo(), false);
+    hooked = true;
+    events.reserve(256);
+  }
+
+  ~Impl() {
+    if (!hooked) return;
+    for (Slot& s : slots)
+      if (s.body && s.owned_body) world.removeRigidBody(s.body);
+    slots.clear();
+    if (TickCallbackAccess::post_tick(world) == &Impl::on_tick)
+      world.setInternalTickCallback(user_tick, world.getWorldUserInfo(), false);
+    std::lock_guard<std::mutex> lock(registry_mutex);
+    registry.erase(std::remove_if(registry.begin(), registry.end(), [&](const auto& e) { return e.second == this; }),
+                   registry.end());
+  }
+
+  static void on_tick(btDynamicsWorld* w, btScalar dt) {
+    Impl* self = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(registry_mutex);
+      for (const auto& entry : registry)
+        if (entry.first == w) self = entry.second;
+    }
+    if (!self) return;
+    self->tick(double(dt));
+    if (self->user_tick) self->user_tick(w, dt);
+  }
+
+  void tick(double dt) {
+    last_dt = dt;
+    collect_contacts();
+    release_separated_siblings();
+    ++substep;
+    ++ticks;
+    young.clear();
+  }
+
+  BodyId fail(std::string message) {
+    error = std::move(message);
+    return {};
+  }
+
+  Slot* find(BodyId id) {
+    if (!id.valid() || id.index >= slots.size()) return nullptr;
+    Slot& s = slots[id.index];
+    return s.body && s.generation == id.generation ? &s : nullptr;
+  }
+  const Slot* find(BodyId id) const { return const_cast<Impl*>(this)->find(id); }
+
+  BodyId id_of(std::uint32_t index) const { return {index, slots[index].generation}; }
+
+  BodyId track(btRigidBody* body) {
+    std::uint32_t index;
+    if (!free_slots.empty()) {
+      index = free_slots.back();
+      free_slots.pop_back();
+    } else {
+      index = std::uint32_t(slots.size());
+      slots.emplace_back();
+    }
+    slots[index].body = body;
+    slot_of.emplace(body, index);
+    return id_of(index);
+  }
+
+  void untrack(BodyId id) {
+    Slot& s = slots[id.index];
+    slot_of.erase(s.body);
+    if (s.owned_body) world.removeRigidBody(s.body);
+    s.owned_body.reset();  // body first, then what it referenced
+    s.motion.reset();
+    s.shapes.clear();
+    s.body = nullptr;
+    s.group = 0;
+    if (++s.generation == 0) s.generation = 1;  // the old id is stale from now on
+    free_slots.push_back(id.index);
+  }
+
+  BodyId add_owned(std::vector<std::unique_ptr<btCollisionShape>> shapes, const btTransform& pose, btScalar mass,
+                   const btVector3& inertia, double friction, double restitution) {
+    auto motion = std::make_unique<btDefaultMotionState>(pose);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shapes.back().get(), inertia);
+    info.m_friction = btScalar(friction);
+    info.m_restitution = btScalar(restitution);
+    info.m_linearSleepingThreshold = btScalar(settings.linear_sleeping_threshold);
+    info.m_angularSleepingThreshold = btScalar(settings.angular_sleeping_threshold);
+    auto body = std::make_unique<btRigidBody>(info);  // sets the mass properties via setMassProps
+    world.addRigidBody(body.get());
+    const BodyId id = track(body.get());
+    Slot& s = slots[id.index];
+    s.shapes = std::move(shapes);
+    s.motion = std::move(motion);
+    s.owned_body = std::move(body);
+    return id;
+  }
+
+  // Blocks the new body from the overlapping bodies of its group created in the same
+  // inter-substep window (see the header comment).
+  void add_to_group(BodyId id, std::uint64_t g) {
+    Slot& s = slots[id.index];
+    s.group = g;
+    Group& group = groups[g];
+    if (group.live++ == 0) group.birth_tick = ticks;
+    if (group.birth_tick != ticks) return;  // the group has been stepped: no blocking
+    world.updateSingleAabb(s.body);         // Bullet's broadphase AABB, with the contact threshold
+    const btBroadphaseProxy* p = s.body->getBroadphaseHandle();
+    for (BodyId other : young) {
+      const Slot* o = find(other);
+      if (!o || o->group != g) continue;
+      const btBroadphaseProxy* q = o->body->getBroadphaseHandle();
+      if (!TestAabbAgainstAabb2(p->m_aabbMin, p->m_aabbMax, q->m_aabbMin, q->m_aabbMax)) continue;
+      s.body->setIgnoreCollisionCheck(o->body, true);
+      blocked.push_back({other, id});
+    }
+    young.push_back(id);
+  }
+
+  void unblock(const BlockedPair& pair) {
+    Slot* older = find(pair.older);
+    Slot* newer = find(pair.newer);
+    if (older && newer) newer->body->setIgnoreCollisionCheck(older->body, false);
+  }
+
+  void release_separated_siblings() {
+    for (std::size_t i = 0; i < blocked.size();) {
+      const Slot* a = find(blocked[i].older);
+      const Slot* b = find(blocked[i].newer);
+      const btBroadphaseProxy* p = a ? a->body->getBroadphaseHandle() : nullptr;
+      const btBroadphaseProxy* q = b ? b->body->getBroadphaseHandle() : nullptr;
+      if (p && q && TestAabbAgainstAabb2(p->m_aabbMin, p->m_aabbMax, q->m_aabbMin, q->m_aabbMax)) {
+        ++i;
+        continue;
+      }
+      unblock(blocked[i]);
+      blocked[i] = blocked.back();
+      blocked.pop_back();
+    }
+  }
+
+  std::uint32_t slot_index(const btCollisionObject* o) const {
+    auto it = slot_of.find(o);
+    return it == slot_of.end() ? kNone : it->second;
+  }
+
+  static double inverse_mass(const btCollisionObject* o) {
+    const btRigidBody* rb = btRigidBody::upcast(o);
+    return rb && !rb->isStaticOrKinematicObject() ? double(rb->getInvMass()) : 0.0;
+  }
+
+  void collect_contacts() {
+    btDispatcher* dispatcher = world.getDispatcher();
+    const bool two_directions = (world.getSolverInfo().m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0;
+    const int manifolds = dispatcher->getNumManifolds();
+    for (int i = 0; i < manifolds; ++i) {
+      const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+      const int points = m->getNumContacts();
+      if (points == 0) continue;
+      const btCollisionObject* o0 = m->getBody0();
+      const btCollisionObject* o1 = m->getBody1();
+      if (!o0->isActive() && !o1->isActive()) continue;  // a sleeping island: not solved, stale impulses
+      const std::uint32_t s0 = slot_index(o0), s1 = slot_index(o1);
+      if (s0 == kNone && s1 == kNone) continue;
+      const double w0 = inverse_mass(o0), w1 = inverse_mass(o1);
+      // a = the tracked body, then the dynamic one, then Bullet's body A.
+      const int rank0 = (s0 != kNone ? 2 : 0) + (w0 > 0 ? 1 : 0);
+      const int rank1 = (s1 != kNone ? 2 : 0) + (w1 > 0 ? 1 : 0);
+      const bool swap = rank1 > rank0;
+      const double sign = swap ? -1.0 : 1.0;
+      for (int j = 0; j < points; ++j) {
+        const btManifoldPoint& pt = m->getContactPoint(j);
+        if (!(pt.getAppliedImpulse() > 0)) continue;
+        // Body A (o0) receives +n λ + friction; n = m_normalWorldOnB points from B to A.
+        btVector3 impulse = pt.m_normalWorldOnB * pt.getAppliedImpulse() +
+                            pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1;
+        if (two_directions) impulse += pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+        ContactEvent e;
+        e.a = s0 == kNone ? BodyId{} : id_of(s0);
+        e.b = s1 == kNone ? BodyId{} : id_of(s1);
+        e.inverse_mass_a = w0;
+        e.inverse_mass_b = w1;
+        e.point = to_eigen(pt.getPositionWorldOnA());
+        if (swap) {
+          std::swap(e.a, e.b);
+          std::swap(e.inverse_mass_a, e.inverse_mass_b);
+          e.point = to_eigen(pt.getPositionWorldOnB());
+        }
+        e.normal = sign * to_eigen(pt.m_normalWorldOnB);
+        e.impulse = sign * to_eigen(impulse);
+        e.step = substep;
+        events.push_back(e);
+      }
+    }
+  }
+};
+
+BulletWorld::BulletWorld(btDiscreteDynamicsWorld& world) : impl_(std::make_unique<Impl>(world, nullptr)) {}
+
+std::unique_ptr<BulletWorld> BulletWorld::make_default(const Eigen::Vector3d& gravity) {
+  auto owned = std::make_unique<OwnedWorld>();
+  owned->world.setGravity(to_bt(gravity));
+  btDiscreteDynamicsWorld& world = owned->world;
+  std::unique_ptr<BulletWorld> out(new BulletWorld(world));
+  out->impl_->owned = std::move(owned);
+  return out;
+}
+
+BulletWorld::~BulletWorld() = default;
+
+int BulletWorld::step(double dt, int max_substeps, double fixed_dt) {
+  if (!(dt > 0) || !std::isfinite(dt) || !(fixed_dt >= 0) || !std::isfinite(fixed_dt)) {
+    impl_->error = "step: dt must be positive and finite, fixed_dt >= 0";
+    return 0;
+  }
+  const double fixed = fixed_dt > 0 ? fixed_dt : dt;
+  impl_->configured_dt = fixed;
+  return impl_->world.stepSimulation(btScalar(dt), max_substeps, btScalar(fixed));
+}
+
+BodyId BulletWorld::adopt(btRigidBody* body) {
+  Impl& s = *impl_;
+  if (!s.hooked) return s.fail(s.error);
+  if (!body || !body->isInWorld()) return s.fail("adopt: the body is null or not in the world");
+  const std::uint32_t index = s.slot_index(body);
+  if (index != kNone) return s.id_of(index);
+  return s.track(body);
+}
+
+BodyId BulletWorld::add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
+                                   double friction, double restitution) {
+  Impl& s = *impl_;
+  if (!s.hooked) return s.fail(s.error);
+  if (!finite(half_extents) || !(half_extents.minCoeff() > 0) || !finite(position))
+    return s.fail("add_static_box: half extents must be positive and finite, the position finite");
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  shapes.push_back(std::make_unique<btBoxShape>(to_bt(half_extents)));  // its margin is inside the extents
+  btTransform pose(btQuaternion::getIdentity(), to_bt(position));
+  return s.add_owned(std::move(shapes), pose, 0, btVector3(0, 0, 0), friction, restitution);
+}
+
+BodyId BulletWorld::add_ground_plane(const Eigen::Vector3d& normal, double offset, double friction,
+                                     double restitution) {
+  Impl& s = *impl_;
+  if (!s.hooked) return s.fail(s.error);
+  if (!finite(normal) || !(normal.norm() > 0) || !std::isfinite(offset))
+    return s.fail("add_ground_plane: the normal must be non-zero and finite, the offset finite");
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  shapes.push_back(std::make_unique<btStaticPlaneShape>(to_bt(normal.normalized()), btScalar(offset)));
+  return s.add_owned(std::move(shapes), btTransform::getIdentity(), 0, btVector3(0, 0, 0), friction, restitution);
+}
+
+btRigidBody* BulletWorld::rigid_body(BodyId id) const {
+  const Slot* s = impl_->find(id);
+  return s ? s->body : nullptr;
+}
+
+std::size_t BulletWorld::body_count() const { return impl_->slot_of.size(); }
+btDiscreteDynamicsWorld& BulletWorld::dynamics_world() const { return impl_->world; }
+const BodySettings& BulletWorld::body_settings() const { return impl_->settings; }
+void BulletWorld::set_body_settings(const BodySettings& settings) { impl_->settings = settings; }
+const std::string& BulletWorld::last_error() const { return impl_->error; }
+
+BodyId BulletWorld::create_body(const RigidBodyDesc& desc) {
+  Impl& s = *impl_;
+  if (!s.hooked) return s.fail(s.error);
+  if (desc.parts.empty()) return s.fail("create_body: no parts");
+  for (const auto& part : desc.parts) {
+    if (part.empty()) return s.fail("create_body: an empty part");
+    for (const Eigen::Vector3d& p : part)
+      if (!finite(p)) return s.fail("create_body: a point is not finite");
+  }
+  if (!(desc.mass > 0) || !std::isfinite(desc.mass)) return s.fail("create_body: mass must be positive and finite");
+  if (!finite(desc.principal_inertia) || !(desc.principal_inertia.minCoeff() > 0))
+    return s.fail("create_body: principal inertia must be positive and finite");
+  if (!finite(desc.position) || !finite(desc.linear_velocity) || !finite(desc.angular_velocity) ||
+      !desc.orientation.coeffs().allFinite() || !(desc.orientation.norm() > 0) || !std::isfinite(desc.friction) ||
+      !std::isfinite(desc.restitution))
+    return s.fail("create_body: pose, velocities, friction and restitution must be finite");
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  double inner_radius = 0;  // of a single hull about the centre of mass (m), for CCD
+  for (const auto& part : desc.parts) {
+    const ShrunkHull hull = shrink_hull(part, s.settings.hull);
+    inner_radius = hull.origin_inner_radius;
+    shapes.push_back(make_hull_shape(hull));
+  }
+  if (shapes.size() > 1) {
+    auto compound = std::make_unique<btCompoundShape>(true, int(shapes.size()));
+    for (const auto& child : shapes) compound->addChildShape(btTransform::getIdentity(), child.get());
+    shapes.push_back(std::move(compound));
+  }
+  const Eigen::Quaterniond q = desc.orientation.normalized();
+  const btTransform pose(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+                         to_bt(desc.position));
+  const BodyId id = s.add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia),
+                                desc.friction, desc.restitution);
+  btRigidBody* body = s.slots[id.index].body;
+  body->setLinearVelocity(to_bt(desc.linear_velocity));
+  body->setAngularVelocity(to_bt(desc.angular_velocity));
+  if (s.settings.ccd && desc.parts.size() == 1 && inner_radius > 0) {
+    body->setCcdMotionThreshold(btScalar(inner_radius));
+    body->setCcdSweptSphereRadius(btScalar(0.9 * inner_radius));
+  }
+  if (desc.sibling_group != 0) s.add_to_group(id, desc.sibling_group);
+  return id;
+}
+
+void BulletWorld::destroy_body(BodyId id) {
+  Impl& s = *impl_;
+  Slot* slot = s.find(id);
+  if (!slot) return;
+  for (std::size_t i = 0; i < s.blocked.size();) {
+    if (s.blocked[i].older == id || s.blocked[i].newer == id) {
+      s.unblock(s.blocked[i]);  // no dangling pointer left in a sibling's ignore list
+      s.blocked[i] = s.blocked.back();
+      s.blocked.pop_back();
+    } else {
+      ++i;
+    }
+  }
+  if (slot->group != 0) {
+    auto it = s.groups.find(slot->group);
+    if (it != s.groups.end() && --it->second.live == 0) s.groups.erase(it);
+  }
+  s.untrack(id);
+}
+
+std::optional<BodyState> BulletWorld::body_state(BodyId id) const {
+  const Slot* slot = impl_->find(id);
+  if (!slot) return std::nullopt;
+  const btRigidBody& b = *slot->body;
+  BodyState out;
+  const btTransform& t = b.getCenterOfMassTransform();
+  out.position = to_eigen(t.getOrigin());
+  const btQuaternion r = t.getRotation();
+  out.orientation = Eigen::Quaterniond(double(r.w()), double(r.x()), double(r.y()), double(r.z()));
+  out.linear_velocity = to_eigen(b.getLinearVelocity());
+  out.angular_velocity = to_eigen(b.getAngularVelocity());
+  if (!b.isStaticOrKinematicObject() && b.getInvMass() > 0) out.mass = 1.0 / double(b.getInvMass());
+  out.principal_inertia = to_eigen(b.getLocalInertia());
+  return out;
+}
+
+ContactEvents BulletWorld::contact_events() const { return {impl_->events.data(), impl_->events.size()}; }
+
+void BulletWorld::clear_contact_events() {
+  impl_->events.clear();  // keeps the capacity: no allocation in steady state
+  impl_->substep = 0;
+}
+
+Eigen::Vector3d BulletWorld::gravity() const { return to_eigen(impl_->world.getGravity()); }
+
+double BulletWorld::step_size() const { return impl_->last_dt > 0 ? impl_->last_dt : impl_->configured_dt; }
+
+}  // namespace fracture::bullet

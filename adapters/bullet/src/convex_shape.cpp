@@ -1,0 +1,127 @@
+#include "fracture/bullet/convex_shape.hpp"
+
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <LinearMath/btConvexHullComputer.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace fracture::bullet {
+namespace {
+
+using Eigen::Vector3d;
+
+Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+
+// Calls f(a, b, c) for a fan triangulation of every face of the hull, counter-clockwise seen
+// from outside (btConvexHullComputer's face order).
+template <class F>
+void for_each_face_triangle(const btConvexHullComputer& hull, F&& f) {
+  for (int i = 0; i < hull.faces.size(); ++i) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[i]];
+    const Vector3d a = to_eigen(hull.vertices[first->getSourceVertex()]);
+    const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace();
+    while (e != first && e->getTargetVertex() != first->getSourceVertex()) {
+      f(a, to_eigen(hull.vertices[e->getSourceVertex()]), to_eigen(hull.vertices[e->getTargetVertex()]));
+      e = e->getNextEdgeOfFace();
+    }
+  }
+}
+
+// Smallest distance from `p` to the hull's face planes (negative when p is outside).
+double inner_distance(const btConvexHullComputer& hull, const Vector3d& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < hull.faces.size(); ++i) {
+    const btConvexHullComputer::Edge* e0 = &hull.edges[hull.faces[i]];
+    const btConvexHullComputer::Edge* e1 = e0->getNextEdgeOfFace();
+    const Vector3d a = to_eigen(hull.vertices[e0->getSourceVertex()]);
+    const Vector3d b = to_eigen(hull.vertices[e0->getTargetVertex()]);
+    const Vector3d c = to_eigen(hull.vertices[e1->getTargetVertex()]);
+    const Vector3d n = (b - a).cross(c - b).normalized();  // outward
+    d = std::min(d, n.dot(a - p));
+  }
+  return hull.faces.size() > 0 ? d : 0.0;
+}
+
+// The support vertices of `v` in n directions spread evenly over the sphere
+// (a Fibonacci lattice): at most n distinct vertices, all vertices of the hull of v.
+std::vector<Vector3d> support_vertices(const std::vector<Vector3d>& v, int n) {
+  std::vector<char> taken(v.size(), 0);
+  const double golden_angle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z), phi = golden_angle * i;
+    const Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < v.size(); ++k)
+      if (d.dot(v[k]) > d.dot(v[best])) best = k;
+    taken[best] = 1;
+  }
+  std::vector<Vector3d> out;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (taken[k]) out.push_back(v[k]);
+  return out;
+}
+
+std::vector<Vector3d> vertices_of(const btConvexHullComputer& hull) {
+  std::vector<Vector3d> out(std::size_t(hull.vertices.size()));
+  for (int i = 0; i < hull.vertices.size(); ++i) out[std::size_t(i)] = to_eigen(hull.vertices[i]);
+  return out;
+}
+
+}  // namespace
+
+ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& settings) {
+  ShrunkHull out;
+  if (points.empty()) return out;
+  const int count = int(points.size());
+  const int stride = int(sizeof(Vector3d));
+  btConvexHullComputer hull;
+  // The shrink is clamped by Bullet to inner_radius_fraction × (distance from the hull's volume
+  // centroid to its nearest face); it returns the amount actually applied, which is the margin.
+  const double margin = std::max(0.0, settings.margin);
+  const double shift = hull.compute(points[0].data(), stride, count, btScalar(margin),
+                                    btScalar(std::max(0.0, settings.inner_radius_fraction)));
+  out.margin = shift;
+  if (!(shift > 0)) {
+    // Flat, a segment or a point (no volume to shrink into), or the shrink failed: keep the hull
+    // as it is and let the margin thicken it (Bullet needs a margin > 0 for such shapes).
+    hull.compute(points[0].data(), stride, count, 0, 0);
+    out.degenerate = margin > 0;
+    out.margin = margin;
+  }
+  out.vertices = vertices_of(hull);
+  out.hull_vertices = int(out.vertices.size());
+  const int max_vertices = std::max(4, settings.max_vertices);
+  if (!out.degenerate && int(out.vertices.size()) > max_vertices) {
+    out.vertices = support_vertices(out.vertices, max_vertices);
+    hull.compute(out.vertices[0].data(), stride, int(out.vertices.size()), 0, 0);  // its faces
+    out.vertices = vertices_of(hull);
+  }
+  out.origin_inner_radius = out.degenerate ? 0.0 : inner_distance(hull, Vector3d::Zero()) + out.margin;
+  return out;
+}
+
+std::unique_ptr<btConvexHullShape> make_hull_shape(const ShrunkHull& hull) {
+  auto shape = std::make_unique<btConvexHullShape>();
+  shape->setMargin(btScalar(hull.margin));  // before the points: the cached local AABB includes it
+  for (const Vector3d& p : hull.vertices) shape->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
+  shape->recalcLocalAabb();
+  return shape;
+}
+
+double hull_volume(const std::vector<Vector3d>& points) {
+  if (points.size() < 4) return 0;
+  btConvexHullComputer hull;
+  hull.compute(points[0].data(), int(sizeof(Vector3d)), int(points.size()), 0, 0);
+  const Vector3d o = hull.vertices.size() > 0 ? to_eigen(hull.vertices[0]) : Vector3d::Zero();
+  double six_v = 0;
+  for_each_face_triangle(hull, [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+    six_v += (a - o).dot((b - o).cross(c - o));
+  });
+  return six_v / 6;
+}
+
+}  // namespace fracture::bullet
