@@ -1,0 +1,210 @@
+#pragma once
+// fracture::ode::OdeWorld: fracture::World on an ODE (0.16, double precision) dWorldID and
+// dSpaceID. See fracture/world/world.hpp for the contract.
+//
+// Stepping. ODE has no contact impulses: contact joints are made by the user's near callback.
+// Either call step(dt) (collide, dWorldStep, after_step, empty the contacts), or step ODE
+// yourself: in your near callback call collide(o1, o2) for every pair (it makes the contact
+// joints and remembers them), run dWorldStep/dWorldQuickStep, then call after_step(dt) before the
+// contact joints are destroyed. after_step turns each joint's dJointFeedback force into an
+// impulse (force × dt) and records a ContactEvent.
+//
+// Bodies and geoms are created and destroyed only between steps: ODE locks the space while
+// dSpaceCollide runs (and asserts), and contact joints still refer to their bodies until the
+// contact group is emptied.
+//
+// Contacts (collide):
+//  - pairs of two static geoms, of one body, or of bodies joined by a non-contact joint are skipped;
+//  - convex-convex and convex-box pairs (both geoms known to the adapter or ODE boxes) use the
+//    adapter's separating-axis contact generator (several points per face contact), not ODE's
+//    libccd path, which gives one point per pair (measured: a box resting on a box creeps and
+//    turns) and can abort on a face-to-face convex-box contact; every other pair uses dCollide;
+//  - at most kMaxContactsPerPair points are kept per geom pair, chosen to span the patch;
+//  - surface: mode dContactApprox1 (mu is a Coulomb coefficient: the friction bound scales with
+//    the normal force), mu = sqrt(mu_a * mu_b), bounce = max(e_a, e_b) with dContactBounce only
+//    when it is > 0 (bounce_vel kBounceVelocity); dContactFDir1 along the sliding velocity when
+//    the contact slips (ODE's friction pyramid then limits sliding friction to mu·N in every
+//    direction); no soft ERP/CFM: the world's ERP and CFM apply, so the reported impulses are
+//    those of the stiff contact the solver computed;
+//  - friction and restitution: the body's (create_body, adopt) or the geom's (add_ground_plane,
+//    add_static_box, set_material), else kDefaultFriction and 0.
+//
+// Sibling groups: tracked bodies with the same non-zero sibling_group whose bounding boxes overlap
+// in the first step after the later of the two was created are "blocked": collide() skips them
+// and marks them seen; after_step releases blocked pairs not seen in that step (their AABBs came
+// apart), and from then on they collide normally. Siblings that first meet later are never
+// blocked. One hash-map look-up per sibling pair and step.
+//
+// ODE's own reference-counted dInitODE2 / dCloseODE are called once per process by the adapter:
+// the first OdeWorld initialises ODE (and allocates the calling thread's collision data), the last
+// one to go closes it. A user who creates the world first has already called dInitODE2; the
+// adapter's pair of calls is then harmless.
+//
+// Threading: as world.hpp says, one thread (the one stepping ODE) calls everything.
+// Nothing throws: unusable input gives an invalid id.
+
+#include <ode/ode.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "fracture/world/world.hpp"
+
+namespace fracture::ode {
+
+namespace detail {
+struct ConvexPolyhedron;
+class ConvexContact;
+}  // namespace detail
+
+class OdeWorld final : public World {
+ public:
+  static constexpr int kMaxContactsPerPair = 4;       ///< contact points kept per geom pair
+  static constexpr int kMaxRawContacts = 64;          ///< points asked from dCollide before reduction
+  static constexpr double kDefaultFriction = 0.5;     ///< for geoms the adapter knows nothing about
+  static constexpr double kBounceVelocity = 0.1;      ///< (m/s) below this approach speed nothing bounces
+  static constexpr double kSlipVelocity = 1e-6;       ///< (m/s) above this the friction axis follows the slip
+  static constexpr double kDefaultStepSize = 1.0 / 60;  ///< (s) step_size() before the first step
+
+  /// make_default's world: ERP 0.2 (a fifth of the penetration corrected per step), CFM 1e-7
+  /// (nearly rigid; keeps the Dantzig LCP of redundant resting contacts well posed), contact
+  /// correcting velocity capped at 1 m/s (penetration recovery must not launch bodies), surface
+  /// layer 0 (a resting body sits at its geometric height).
+  static constexpr double kDefaultErp = 0.2;
+  static constexpr double kDefaultCfm = 1e-7;
+  static constexpr double kDefaultMaxCorrectingVelocity = 1.0;  ///< (m/s)
+
+  /// Wraps the user's world and space; the user keeps owning them and must destroy them after
+  /// this object. Contact joints go into contact_group when given (then the user empties it
+  /// after after_step), else into a group the adapter owns and after_step empties.
+  OdeWorld(dWorldID world, dSpaceID space, dJointGroupID contact_group = nullptr);
+  /// A world, hash space and contact group owned by the adapter (see kDefaultErp), for examples
+  /// and tests. gravity in m/s^2.
+  static std::unique_ptr<OdeWorld> make_default(const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81));
+  ~OdeWorld() override;
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+
+  // --- fracture::World ---------------------------------------------------------------------
+  /// One ODE body with dMassSetParameters(mass, centre 0, diag(principal_inertia)) and one
+  /// dCreateConvex geom per part (the part's hull, positioned by its vertex centroid so the geom
+  /// origin is inside it). Invalid id when a part has fewer than 4 points, a flat hull or
+  /// non-finite points, mass or an inertia is not positive and finite, the pose or velocities
+  /// are not finite, friction < 0 or restitution outside [0, 1].
+  BodyId create_body(const RigidBodyDesc& desc) override;
+  /// Destroys a body create_body made (its geoms and hull arrays too); an adopted body is only
+  /// forgotten. Ignores invalid or stale ids.
+  void destroy_body(BodyId id) override;
+  /// Pose and velocities from ODE; mass infinity for a kinematic body. For an adopted body the
+  /// inertia reported is the diagonal of its dMass (its axes should be principal).
+  std::optional<BodyState> body_state(BodyId id) const override;
+  ContactEvents contact_events() const override { return {events_.data(), events_.size()}; }
+  void clear_contact_events() override;
+  Eigen::Vector3d gravity() const override;
+  double step_size() const override { return step_size_; }
+
+  // --- ODE side ----------------------------------------------------------------------------
+  /// Call from a near callback for a pair of geoms (not spaces): applies the sibling rule,
+  /// finds the contacts, creates one contact joint per point (with a pooled dJointFeedback) and
+  /// remembers it for after_step. Returns the number of joints created.
+  int collide(dGeomID o1, dGeomID o2);
+  /// Call once after each dWorldStep / dWorldQuickStep of dt seconds, before the contact joints
+  /// are destroyed: records the events of the step, releases separated siblings, empties the
+  /// adapter's own contact group.
+  void after_step(double dt);
+  /// dSpaceCollide (nested spaces too) with collide() as the near callback, dWorldStep (the
+  /// Dantzig LCP solver: exact contact forces, so a resting body reports m·g·dt; QuickStep's
+  /// iterative solution is approximate and iteration-dependent), after_step(dt), then empties the
+  /// contact group.
+  void step(double dt);
+
+  /// Tracks a body the user made (its geoms must already be attached); the user keeps owning
+  /// it. friction (Coulomb coefficient) and restitution as in RigidBodyDesc. Invalid id for a
+  /// null body or one of another world.
+  BodyId adopt(dBodyID body, double friction = kDefaultFriction, double restitution = 0.0);
+  /// A static plane n·x = offset (unit normal n, offset in m), owned by the adapter.
+  dGeomID add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0,
+                           double friction = kDefaultFriction, double restitution = 0.0);
+  /// A static box of the given half extents (m) at position (m) and orientation, owned by the
+  /// adapter.
+  dGeomID add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
+                         const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
+                         double friction = kDefaultFriction, double restitution = 0.0);
+  /// Friction and restitution of a geom with no tracked body (e.g. the user's static ground).
+  void set_material(dGeomID geom, double friction, double restitution);
+
+  /// The ODE body of a tracked id, nullptr for an invalid or stale one.
+  dBodyID body(BodyId id) const;
+  dWorldID world() const { return world_; }
+  dSpaceID space() const { return space_; }
+  dJointGroupID contact_group() const { return group_; }
+
+ private:
+  struct Material {
+    double friction = kDefaultFriction;
+    double restitution = 0;
+  };
+  struct Part {
+    dGeomID geom = nullptr;
+    std::unique_ptr<detail::ConvexPolyhedron> shape;
+  };
+  struct Slot {
+    dBodyID body = nullptr;
+    std::uint32_t generation = 1;
+    bool owned = false;  // made by create_body (else adopted)
+    std::vector<Part> parts;
+    Material material;
+    std::uint64_t sibling_group = 0;
+    std::uint64_t created_step = 0;  // step_count_ when it was made
+  };
+  struct PendingContact {  // a contact joint of the current step
+    dJointFeedback* feedback;
+    BodyId a, b;
+    double inverse_mass_a, inverse_mass_b;
+    Eigen::Vector3d point, normal;  // normal from b towards a
+  };
+
+  OdeWorld(dWorldID world, dSpaceID space, dJointGroupID group, bool owns_world);
+  const Slot* find(BodyId id) const;
+  int slot_index(dBodyID body) const;  // -1: not tracked
+  BodyId id_of(int index) const;
+  Material material_of(dGeomID geom) const;
+  bool sibling_blocked(dBodyID b1, dBodyID b2);
+  int find_contacts(dGeomID o1, dGeomID o2);
+  static void near_callback(void* self, dGeomID o1, dGeomID o2);
+  void collide_space(dSpaceID space);
+  void destroy_slot(std::uint32_t index);
+
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID group_ = nullptr;
+  bool owns_world_ = false;  // world_ and space_
+  bool owns_group_ = false;
+  double step_size_ = kDefaultStepSize;
+  std::uint64_t step_count_ = 0;   // after_step calls so far
+  int steps_since_clear_ = 0;
+
+  std::vector<Slot> slots_;
+  std::vector<std::uint32_t> free_slots_;
+  std::unordered_map<dBodyID, std::uint32_t> slot_by_body_;
+  std::unordered_map<dGeomID, const detail::ConvexPolyhedron*> shape_by_geom_;
+  std::unordered_map<dGeomID, Material> material_by_geom_;
+  std::vector<dGeomID> static_geoms_;  // made by add_ground_plane / add_static_box
+  std::unordered_map<std::uint64_t, std::uint64_t> blocked_pairs_;  // slot pair -> last step seen
+
+  std::unique_ptr<detail::ConvexContact> convex_contact_;
+  std::unique_ptr<detail::ConvexPolyhedron> box_a_, box_b_;  // scratch for ODE boxes
+  dContactGeom raw_[kMaxRawContacts];
+  std::deque<dJointFeedback> feedback_pool_;  // stable addresses; reused every step
+  std::size_t feedback_used_ = 0;
+  std::vector<PendingContact> pending_;
+  std::vector<ContactEvent> events_;
+};
+
+}  // namespace fracture::ode

@@ -1,0 +1,121 @@
+#include "convex_polyhedron.hpp"
+
+#include <LinearMath/btConvexHullComputer.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace fracture::ode::detail {
+namespace {
+
+// Fills planes (Newell normals, outward; d = the furthest vertex so every vertex is inside
+// every plane) and edges from points and polygons. False when a face is degenerate, the origin is
+// not strictly inside, or an edge is not shared by exactly two faces.
+bool finish(ConvexPolyhedron& p, double extent) {
+  p.face_start.clear();
+  for (std::size_t s = 0; s < p.polygons.size(); s += p.polygons[s] + 1) p.face_start.push_back(unsigned(s));
+  const unsigned faces = p.face_count(), vertices = p.vertex_count();
+  p.planes.assign(4 * std::size_t(faces), 0);
+  for (unsigned f = 0; f < faces; ++f) {
+    const unsigned n = p.face_size(f);
+    unsigned* idx = &p.polygons[p.face_start[f] + 1];
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero(), centroid = Eigen::Vector3d::Zero();
+    for (unsigned k = 0; k < n; ++k) {
+      normal += p.vertex(idx[k]).cross(p.vertex(idx[(k + 1) % n]));
+      centroid += p.vertex(idx[k]);
+    }
+    if (!(normal.norm() > 1e-12 * extent * extent)) return false;
+    normal.normalize();
+    if (normal.dot(centroid) < 0) {  // seen from outside it ran clockwise
+      std::reverse(idx, idx + n);
+      normal = -normal;
+    }
+    double d = -INFINITY;
+    for (unsigned v = 0; v < vertices; ++v) d = std::max(d, normal.dot(p.vertex(v)));
+    if (!(d > 1e-9 * extent)) return false;  // flat: the centre lies on a face
+    for (int c = 0; c < 3; ++c) p.planes[4 * f + c] = normal[c];
+    p.planes[4 * f + 3] = d;
+  }
+  // Edges: every directed face edge, sorted by its undirected key; each key must appear twice.
+  std::vector<std::array<unsigned, 3>> half;  // min vertex, max vertex, face
+  for (unsigned f = 0; f < faces; ++f)
+    for (unsigned k = 0, n = p.face_size(f); k < n; ++k) {
+      const unsigned a = p.face_vertex(f, k), b = p.face_vertex(f, (k + 1) % n);
+      half.push_back({std::min(a, b), std::max(a, b), f});
+    }
+  std::sort(half.begin(), half.end());
+  p.edges.clear();
+  for (std::size_t i = 0; i < half.size(); i += 2) {
+    if (i + 1 >= half.size() || half[i][0] != half[i + 1][0] || half[i][1] != half[i + 1][1]) return false;
+    if (i + 2 < half.size() && half[i + 2][0] == half[i][0] && half[i + 2][1] == half[i][1]) return false;
+    p.edges.push_back({half[i][0], half[i][1], half[i][2], half[i + 1][2]});
+  }
+  return true;
+}
+
+ConvexPolyhedron make_unit_box() {
+  ConvexPolyhedron box;
+  for (int i = 0; i < 8; ++i)
+    for (int c = 0; c < 3; ++c) box.points.push_back((i >> c) & 1 ? 1.0 : -1.0);
+  // Vertex i has coordinate c positive when bit c of i is set.
+  box.polygons = {4, 1, 3, 7, 5,  4, 0, 4, 6, 2,  4, 2, 6, 7, 3,
+                  4, 0, 1, 5, 4,  4, 4, 5, 7, 6,  4, 0, 2, 3, 1};
+  finish(box, 1.0);
+  return box;
+}
+
+}  // namespace
+
+std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre) {
+  if (cloud.size() < 4) return std::nullopt;
+  for (const auto& x : cloud)
+    if (!x.allFinite()) return std::nullopt;
+  btConvexHullComputer hull;
+  hull.compute(cloud[0].data(), int(sizeof(Eigen::Vector3d)), int(cloud.size()), 0, 0);
+  const int vertices = hull.vertices.size(), faces = hull.faces.size();
+  if (vertices < 4 || faces < 4 || hull.original_vertex_index.size() != vertices) return std::nullopt;
+
+  // The caller's exact points (the hull computer rounds to its integer grid), re-centred.
+  centre.setZero();
+  for (int v = 0; v < vertices; ++v) centre += cloud[std::size_t(hull.original_vertex_index[v])];
+  centre /= vertices;
+  ConvexPolyhedron p;
+  double extent = 0;
+  for (int v = 0; v < vertices; ++v) {
+    const Eigen::Vector3d x = cloud[std::size_t(hull.original_vertex_index[v])] - centre;
+    extent = std::max(extent, x.norm());
+    p.points.insert(p.points.end(), {x.x(), x.y(), x.z()});
+  }
+  for (int f = 0; f < faces; ++f) {
+    const std::size_t count_at = p.polygons.size();
+    p.polygons.push_back(0);
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const btConvexHullComputer::Edge* e = first;
+    do {
+      p.polygons.push_back(unsigned(e->getTargetVertex()));
+      e = e->getNextEdgeOfFace();
+    } while (e != first && p.polygons.size() - count_at <= std::size_t(vertices));
+    p.polygons[count_at] = unsigned(p.polygons.size() - count_at - 1);
+    if (p.polygons[count_at] < 3) return std::nullopt;
+  }
+  if (!finish(p, extent)) return std::nullopt;
+  return p;
+}
+
+void make_box(const Eigen::Vector3d& half_extents, ConvexPolyhedron& box) {
+  static const ConvexPolyhedron unit = make_unit_box();
+  box.points = unit.points;
+  box.planes = unit.planes;
+  box.polygons = unit.polygons;
+  box.face_start = unit.face_start;
+  box.edges = unit.edges;
+  for (std::size_t i = 0; i < box.points.size(); ++i) box.points[i] *= half_extents[int(i % 3)];
+  for (unsigned f = 0; f < box.face_count(); ++f) {
+    int axis = 0;
+    while (box.planes[4 * f + axis] == 0) ++axis;
+    box.planes[4 * f + 3] = half_extents[axis];
+  }
+}
+
+}  // namespace fracture::ode::detail

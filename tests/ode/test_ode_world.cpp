@@ -1,0 +1,434 @@
+// fracture::ode::OdeWorld against the real ODE: ids, mass properties, contact impulses and their
+// conventions, resting and stacking with the adapter's convex contacts, friction, sibling groups,
+// and a user-driven stepping loop.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fracture/ode/ode_world.hpp>
+#include <limits>
+#include <memory>
+#include <random>
+
+using fracture::BodyId;
+using fracture::BodyState;
+using fracture::ContactEvent;
+using fracture::RigidBodyDesc;
+using fracture::ode::OdeWorld;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kDt = 1.0 / 240;  // s
+constexpr double kG = 9.81;        // m/s^2
+
+std::vector<Vector3d> box_points(const Vector3d& half, const Vector3d& centre = Vector3d::Zero()) {
+  std::vector<Vector3d> p;
+  for (int i = 0; i < 8; ++i)
+    p.push_back(centre + Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(), i & 4 ? half.z() : -half.z()));
+  return p;
+}
+
+// A uniform box of the given half extents (m) and mass (kg) at position (m).
+RigidBodyDesc box_desc(const Vector3d& half, double mass, const Vector3d& position) {
+  RigidBodyDesc d;
+  d.parts = {box_points(half)};
+  d.mass = mass;
+  const Vector3d s = half.cwiseProduct(half);
+  d.principal_inertia = mass / 3 * Vector3d(s.y() + s.z(), s.x() + s.z(), s.x() + s.y());
+  d.position = position;
+  return d;
+}
+
+// The impulse a body received from all events (N·s).
+Vector3d impulse_on(const fracture::World& w, BodyId id) {
+  Vector3d sum = Vector3d::Zero();
+  for (const ContactEvent& e : w.contact_events()) {
+    if (e.a == id) sum += e.impulse;
+    if (e.b == id) sum -= e.impulse;
+  }
+  return sum;
+}
+
+BodyState state(const OdeWorld& w, BodyId id) {
+  auto s = w.body_state(id);
+  REQUIRE(s);
+  return *s;
+}
+
+double angle_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b) * 180 / M_PI;
+}
+
+}  // namespace
+
+TEST_CASE("ode ids: create, destroy, stale ids and generations", "[ode]") {
+  auto w = OdeWorld::make_default();
+  const BodyId a = w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1}));
+  REQUIRE(a.valid());
+  REQUIRE(w->body(a) != nullptr);
+  REQUIRE(w->body_state(a));
+  w->destroy_body(a);
+  CHECK_FALSE(w->body_state(a));
+  CHECK(w->body(a) == nullptr);
+  const BodyId b = w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 2}));
+  REQUIRE(b.valid());
+  CHECK(b.index == a.index);            // the slot is reused
+  CHECK(b.generation != a.generation);  // with a new generation
+  CHECK_FALSE(w->body_state(a));
+  w->destroy_body(a);  // stale: must not touch b
+  REQUIRE(w->body_state(b));
+  CHECK(w->body_state(b)->position.z() == 2);
+  w->destroy_body(BodyId{});
+  CHECK_FALSE(w->body_state(BodyId{}));
+  CHECK_FALSE(w->body_state(BodyId{12345, 1}));
+}
+
+TEST_CASE("ode create_body rejects unusable descriptions", "[ode]") {
+  auto w = OdeWorld::make_default();
+  const RigidBodyDesc good = box_desc({0.1, 0.2, 0.3}, 2, {0, 0, 1});
+  REQUIRE(w->create_body(good).valid());
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  auto rejected = [&](auto edit) {
+    RigidBodyDesc d = good;
+    edit(d);
+    return !w->create_body(d).valid();
+  };
+  CHECK(rejected([](RigidBodyDesc& d) { d.parts.clear(); }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.parts[0].resize(3); }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.parts.push_back({}); }));
+  CHECK(rejected([](RigidBodyDesc& d) {  // flat: four coplanar points
+    d.parts[0] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  }));
+  CHECK(rejected([&](RigidBodyDesc& d) { d.parts[0][2].x() = nan; }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.mass = 0; }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.mass = -1; }));
+  CHECK(rejected([&](RigidBodyDesc& d) { d.mass = inf; }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.principal_inertia.y() = 0; }));
+  CHECK(rejected([&](RigidBodyDesc& d) { d.principal_inertia.z() = nan; }));
+  CHECK(rejected([&](RigidBodyDesc& d) { d.position.x() = inf; }));
+  CHECK(rejected([&](RigidBodyDesc& d) { d.linear_velocity.y() = nan; }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.orientation.coeffs().setZero(); }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.friction = -0.1; }));
+  CHECK(rejected([](RigidBodyDesc& d) { d.restitution = 1.5; }));
+}
+
+TEST_CASE("ode body_state reports the mass, inertia, pose and velocities given", "[ode]") {
+  auto w = OdeWorld::make_default();
+  RigidBodyDesc d = box_desc({0.1, 0.2, 0.3}, 2.5, {1, 2, 3});
+  d.principal_inertia = {0.011, 0.023, 0.037};  // any positive values, not the box's own
+  d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()));
+  d.linear_velocity = {0.5, -1, 2};
+  d.angular_velocity = {3, 0.25, -1};
+  const BodyId id = w->create_body(d);
+  const BodyState s = state(*w, id);
+  CHECK(s.mass == 2.5);
+  CHECK(s.principal_inertia == d.principal_inertia);
+  CHECK(s.position == d.position);
+  CHECK(angle_deg(s.orientation, d.orientation) < 1e-9);
+  CHECK(s.linear_velocity == d.linear_velocity);
+  CHECK(s.angular_velocity == d.angular_velocity);
+  CHECK(w->gravity() == Vector3d(0, 0, -9.81));
+}
+
+TEST_CASE("ode a box at rest on the ground receives m g dt upwards", "[ode]") {
+  auto w = OdeWorld::make_default();
+  REQUIRE(w->add_ground_plane());
+  const double m = 1;
+  const BodyId id = w->create_body(box_desc({0.1, 0.1, 0.1}, m, {0, 0, 0.1}));
+  for (int i = 0; i < 480; ++i) w->step(kDt);
+  w->clear_contact_events();
+  w->step(kDt);
+  const Vector3d J = impulse_on(*w, id);
+  CHECK(J.z() == Approx(m * kG * kDt).epsilon(1e-3));
+  CHECK(std::abs(J.x()) < 1e-6 * m * kG * kDt);
+  CHECK(std::abs(J.y()) < 1e-6 * m * kG * kDt);
+  CHECK(w->contact_events().size == OdeWorld::kMaxContactsPerPair);
+  for (const ContactEvent& e : w->contact_events()) {
+    CHECK(e.a == id);  // the tracked body is a, the ground b
+    CHECK_FALSE(e.b.valid());
+    CHECK(e.inverse_mass_a == Approx(1 / m));
+    CHECK(e.inverse_mass_b == 0);
+    CHECK(e.normal.z() == Approx(1));  // from the ground (b) towards the box (a)
+    CHECK(e.impulse.z() > 0);
+    CHECK(e.point.z() == Approx(0).margin(1e-3));
+    CHECK(e.step == 0);
+  }
+  // It rests at its half height.
+  CHECK(state(*w, id).position.z() == Approx(0.1).margin(1e-3));
+  CHECK(w->step_size() == kDt);
+}
+
+TEST_CASE("ode a falling box reports the impulse of its impact", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane(Vector3d::UnitZ(), 0, 0.5, 0.0);
+  const double m = 2;
+  const BodyId id = w->create_body(box_desc({0.1, 0.1, 0.1}, m, {0, 0, 1.1}));  // bottom 1 m up
+  double v_before = 0;
+  int steps = 0;
+  while (w->contact_events().size == 0 && steps < 2000) {
+    v_before = state(*w, id).linear_velocity.z();
+    w->step(kDt);
+    ++steps;
+  }
+  REQUIRE(w->contact_events().size > 0);
+  // The impact: until the box has stopped (its downward velocity is gone).
+  int impact_steps = 1;
+  while (state(*w, id).linear_velocity.z() < -1e-3 && impact_steps < 100) {
+    w->step(kDt);
+    ++impact_steps;
+  }
+  const Vector3d J = impulse_on(*w, id);
+  INFO("v before " << v_before << " m/s, impact steps " << impact_steps << ", J " << J.transpose());
+  CHECK(v_before == Approx(-std::sqrt(2 * kG * 1.0)).epsilon(0.02));
+  // The contact stopped the fall and held the weight meanwhile.
+  CHECK(J.z() == Approx(-m * v_before + m * kG * kDt * (impact_steps - 1)).epsilon(0.05));
+  CHECK(J.z() == Approx(-m * v_before).epsilon(0.05));
+  CHECK(J.head<2>().norm() < 1e-3 * J.z());
+}
+
+TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  const Vector3d h(0.1, 0.1, 0.1);
+  const BodyId lower = w->create_body(box_desc(h, 1, {0, 0, 0.1}));
+  const BodyId upper = w->create_body(box_desc(h, 1, {0.03, 0.02, 0.3}));  // off-centre on it
+  // On a static ODE box too (the convex-box path).
+  REQUIRE(w->add_static_box({0.2, 0.2, 0.05}, {1, 0, 0.05}));
+  const BodyId on_box = w->create_body(box_desc(h, 1, {1.05, 0, 0.2}));
+  const BodyState l0 = state(*w, lower), u0 = state(*w, upper), b0 = state(*w, on_box);
+  double worst_normal = 1;
+  for (int i = 0; i < 5 * 240; ++i) {
+    w->step(kDt);
+    for (const ContactEvent& e : w->contact_events()) worst_normal = std::min(worst_normal, e.impulse.dot(e.normal));
+    w->clear_contact_events();
+  }
+  for (auto [id, s0] : {std::pair{lower, l0}, std::pair{upper, u0}, std::pair{on_box, b0}}) {
+    const BodyState s = state(*w, id);
+    INFO("moved " << (s.position - s0.position).transpose() << " m, turned " << angle_deg(s.orientation, s0.orientation)
+                  << " deg");
+    CHECK((s.position - s0.position).norm() < 2e-3);
+    CHECK(angle_deg(s.orientation, s0.orientation) < 0.5);
+    CHECK(s.linear_velocity.norm() < 1e-3);
+  }
+  CHECK(worst_normal >= 0);  // every contact pushes a away from b
+  // The stack's weight: the lower box carries both.
+  w->clear_contact_events();
+  w->step(kDt);
+  Vector3d from_ground = Vector3d::Zero();
+  for (const ContactEvent& e : w->contact_events())
+    if (e.a == lower && !e.b.valid()) from_ground += e.impulse;
+  CHECK(from_ground.z() == Approx(2 * kG * kDt).epsilon(1e-3));
+}
+
+TEST_CASE("ode a compound body and a hull of a noisy cloud rest at their geometric height", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  // Two boxes side by side in one body: the centre of mass (the origin) is outside both parts.
+  RigidBodyDesc d = box_desc({0.2, 0.1, 0.1}, 2, {0, 0, 0.1});
+  d.parts = {box_points({0.05, 0.1, 0.1}, {-0.15, 0, 0}), box_points({0.05, 0.1, 0.1}, {0.15, 0, 0})};
+  const BodyId compound = w->create_body(d);
+  REQUIRE(compound.valid());
+  // A cloud: corners plus points inside and on the faces (the hull must drop or merge them).
+  RigidBodyDesc c = box_desc({0.1, 0.1, 0.1}, 1, {1, 0, 0.1});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int i = 0; i < 200; ++i) c.parts[0].push_back({u(rng), u(rng), i % 2 ? u(rng) : -0.1});
+  const BodyId cloud = w->create_body(c);
+  REQUIRE(cloud.valid());
+  for (int i = 0; i < 480; ++i) w->step(kDt);
+  w->clear_contact_events();
+  w->step(kDt);
+  CHECK(state(*w, compound).position.z() == Approx(0.1).margin(1e-3));
+  CHECK(angle_deg(state(*w, compound).orientation, Eigen::Quaterniond::Identity()) < 0.1);
+  CHECK(impulse_on(*w, compound).z() == Approx(2 * kG * kDt).epsilon(1e-3));
+  CHECK(state(*w, cloud).position.z() == Approx(0.1).margin(1e-3));
+  CHECK(angle_deg(state(*w, cloud).orientation, Eigen::Quaterniond::Identity()) < 0.1);
+  CHECK(impulse_on(*w, cloud).z() == Approx(kG * kDt).epsilon(1e-3));
+}
+
+TEST_CASE("ode friction opposes the sliding velocity", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane(Vector3d::UnitZ(), 0, 0.5);
+  RigidBodyDesc d = box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 0.1});
+  d.friction = 0.5;  // mu = sqrt(0.5 * 0.5)
+  const Vector3d dir = Vector3d(1, 2, 0).normalized();
+  d.linear_velocity = 2 * dir;
+  const BodyId id = w->create_body(d);
+  const int steps = 24;  // 0.1 s
+  for (int i = 0; i < steps; ++i) w->step(kDt);
+  const Vector3d J = impulse_on(*w, id);
+  const Vector3d tangential(J.x(), J.y(), 0);
+  INFO("tangential impulse " << tangential.transpose());
+  CHECK(tangential.normalized().dot(-dir) > 0.999);
+  // Coulomb: mu N over the slide.
+  CHECK(tangential.norm() == Approx(0.5 * kG * steps * kDt).epsilon(0.02));
+  const Vector3d v = state(*w, id).linear_velocity;
+  CHECK(v.dot(dir) == Approx(2 - 0.5 * kG * steps * kDt).epsilon(0.02));
+}
+
+TEST_CASE("ode siblings created overlapping ignore each other until they separate", "[ode]") {
+  const Vector3d h(0.1, 0.1, 0.1);
+  auto make_pair = [&](OdeWorld& w, std::uint64_t g1, std::uint64_t g2) {
+    RigidBodyDesc d1 = box_desc(h, 1, {0, 0, 0}), d2 = box_desc(h, 1, {0.15, 0, 0});  // 5 cm overlap
+    d1.sibling_group = g1;
+    d2.sibling_group = g2;
+    return std::pair{w.create_body(d1), w.create_body(d2)};
+  };
+  SECTION("same group: not pushed apart") {
+    auto w = OdeWorld::make_default(Vector3d::Zero());
+    auto [a, b] = make_pair(*w, 7, 7);
+    for (int i = 0; i < 120; ++i) w->step(kDt);
+    CHECK(w->contact_events().size == 0);
+    CHECK(state(*w, a).linear_velocity.norm() == 0);
+    CHECK(state(*w, b).position.x() == 0.15);
+  }
+  SECTION("different groups and no group: pushed apart") {
+    for (auto [g1, g2] : {std::pair{7, 8}, std::pair{0, 0}}) {
+      auto w = OdeWorld::make_default(Vector3d::Zero());
+      auto [a, b] = make_pair(*w, std::uint64_t(g1), std::uint64_t(g2));
+      w->step(kDt);
+      CHECK(w->contact_events().size > 0);
+      CHECK(state(*w, a).linear_velocity.x() < 0);
+      CHECK(state(*w, b).linear_velocity.x() > 0);
+    }
+  }
+  SECTION("same group: once apart they collide") {
+    auto w = OdeWorld::make_default(Vector3d::Zero());
+    auto [a, b] = make_pair(*w, 7, 7);
+    dBodySetLinearVel(w->body(a), -1, 0, 0);
+    dBodySetLinearVel(w->body(b), 1, 0, 0);
+    for (int i = 0; i < 60; ++i) w->step(kDt);  // 0.5 m apart now
+    CHECK(w->contact_events().size == 0);
+    REQUIRE(state(*w, b).position.x() - state(*w, a).position.x() > 0.3);
+    dBodySetLinearVel(w->body(a), 1, 0, 0);
+    dBodySetLinearVel(w->body(b), -1, 0, 0);
+    for (int i = 0; i < 60; ++i) w->step(kDt);
+    REQUIRE(w->contact_events().size > 0);
+    for (const ContactEvent& e : w->contact_events()) CHECK(((e.a == a && e.b == b) || (e.a == b && e.b == a)));
+    CHECK(state(*w, b).position.x() - state(*w, a).position.x() > 0.19);  // they did not pass through
+    CHECK(impulse_on(*w, a).x() < -1);  // a was stopped
+  }
+  SECTION("siblings that first meet later collide") {
+    auto w = OdeWorld::make_default(Vector3d::Zero());
+    RigidBodyDesc d1 = box_desc(h, 1, {0, 0, 0}), d2 = box_desc(h, 1, {0.5, 0, 0});
+    d1.sibling_group = d2.sibling_group = 3;
+    d1.linear_velocity = {1, 0, 0};
+    d2.linear_velocity = {-1, 0, 0};
+    const BodyId a = w->create_body(d1), b = w->create_body(d2);
+    for (int i = 0; i < 60; ++i) w->step(kDt);
+    CHECK(w->contact_events().size > 0);
+    CHECK(state(*w, b).position.x() - state(*w, a).position.x() > 0.19);
+  }
+}
+
+namespace {
+
+// The user's own world, space, ground and loop; the adapter wraps them.
+struct UserLoop {
+  dWorldID world;
+  dSpaceID space;
+  dJointGroupID contacts;
+  dGeomID ground;
+  std::unique_ptr<OdeWorld> adapter;
+
+  UserLoop() {
+    dInitODE2(0);
+    world = dWorldCreate();
+    dWorldSetGravity(world, 0, 0, -kG);
+    dWorldSetERP(world, OdeWorld::kDefaultErp);
+    dWorldSetCFM(world, OdeWorld::kDefaultCfm);
+    dWorldSetContactMaxCorrectingVel(world, OdeWorld::kDefaultMaxCorrectingVelocity);
+    space = dHashSpaceCreate(nullptr);
+    contacts = dJointGroupCreate(0);
+    ground = dCreatePlane(space, 0, 0, 1, 0);
+    adapter = std::make_unique<OdeWorld>(world, space, contacts);
+  }
+  ~UserLoop() {
+    adapter.reset();
+    dJointGroupDestroy(contacts);
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+    dCloseODE();
+  }
+  static void near(void* self, dGeomID o1, dGeomID o2) { static_cast<UserLoop*>(self)->adapter->collide(o1, o2); }
+  void step(double dt) {
+    dSpaceCollide(space, this, &near);
+    dWorldStep(world, dt);
+    adapter->after_step(dt);
+    dJointGroupEmpty(contacts);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("ode a user-driven loop with collide and after_step gives the same events as step", "[ode]") {
+  auto own = OdeWorld::make_default();
+  own->add_ground_plane(Vector3d::UnitZ(), 0, OdeWorld::kDefaultFriction, 0);
+  UserLoop user;
+  RigidBodyDesc d = box_desc({0.1, 0.15, 0.2}, 3, {0, 0, 0.5});
+  d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vector3d(1, 1, 0).normalized()));
+  d.angular_velocity = {0, 0, 2};
+  const BodyId a = own->create_body(d), b = user.adapter->create_body(d);
+  REQUIRE(a == b);
+  for (int i = 0; i < 240; ++i) {
+    own->step(kDt);
+    user.step(kDt);
+  }
+  const auto e1 = own->contact_events(), e2 = user.adapter->contact_events();
+  REQUIRE(e1.size > 10);
+  REQUIRE(e1.size == e2.size);
+  for (std::size_t i = 0; i < e1.size; ++i) {
+    CHECK(e1.data[i].a == e2.data[i].a);
+    CHECK(e1.data[i].step == e2.data[i].step);
+    CHECK((e1.data[i].impulse - e2.data[i].impulse).norm() < 1e-12);
+    CHECK((e1.data[i].normal - e2.data[i].normal).norm() < 1e-12);
+    CHECK((e1.data[i].point - e2.data[i].point).norm() < 1e-12);
+  }
+  CHECK((state(*own, a).position - state(*user.adapter, b).position).norm() < 1e-12);
+}
+
+TEST_CASE("ode events accumulate with their step index until cleared", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  const BodyId id = w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 0.1}));
+  for (int i = 0; i < 3; ++i) w->step(kDt);
+  REQUIRE(w->contact_events().size > 0);
+  int last = -1;
+  for (const ContactEvent& e : w->contact_events()) {
+    CHECK(e.step >= last);
+    last = e.step;
+  }
+  CHECK(last == 2);
+  w->clear_contact_events();
+  CHECK(w->contact_events().size == 0);
+  w->step(kDt);
+  REQUIRE(w->contact_events().size > 0);
+  for (const ContactEvent& e : w->contact_events()) CHECK(e.step == 0);
+  CHECK(impulse_on(*w, id).z() > 0);
+}
+
+TEST_CASE("ode adopt tracks a user's body without owning it", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  dBodyID body = dBodyCreate(w->world());
+  dMass m;
+  dMassSetBoxTotal(&m, 2, 0.2, 0.2, 0.2);
+  dBodySetMass(body, &m);
+  dBodySetPosition(body, 0, 0, 0.1);
+  dGeomID geom = dCreateBox(w->space(), 0.2, 0.2, 0.2);
+  dGeomSetBody(geom, body);
+  const BodyId id = w->adopt(body);
+  REQUIRE(id.valid());
+  CHECK(w->adopt(body) == id);
+  CHECK_FALSE(w->adopt(nullptr).valid());
+  CHECK(state(*w, id).mass == 2);
+  for (int i = 0; i < 240; ++i) w->step(kDt);
+  w->clear_contact_events();
+  w->step(kDt);
+  CHECK(impulse_on(*w, id).z() == Approx(2 * kG * kDt).epsilon(1e-3));
+  w->destroy_body(id);
+  CHECK_FALSE(w->body_state(id));
+  CHECK(dBodyGetPosition(body)[2] == Approx(0.1).margin(1e-3));  // still there
+  dGeomDestroy(geom);
+  dBodyDestroy(body);
+}
