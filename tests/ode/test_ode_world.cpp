@@ -199,7 +199,8 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
   double worst_normal = 1;
   for (int i = 0; i < 5 * 240; ++i) {
     w->step(kDt);
-    for (const ContactEvent& e : w->contact_events()) worst_normal = std::min(worst_normal, e.impulse.dot(e.normal));
+    for (const ContactEvent& e : w->contact_events())
+      worst_normal = std::min(worst_normal, e.impulse.dot(e.normal) / e.impulse.norm());
     w->clear_contact_events();
   }
   for (auto [id, s0] : {std::pair{lower, l0}, std::pair{upper, u0}, std::pair{on_box, b0}}) {
@@ -210,7 +211,7 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
     CHECK(angle_deg(s.orientation, s0.orientation) < 0.5);
     CHECK(s.linear_velocity.norm() < 1e-3);
   }
-  CHECK(worst_normal >= 0);  // every contact pushes a away from b
+  CHECK(worst_normal > -1e-9);  // every contact pushes a away from b (up to rounding)
   // The stack's weight: the lower box carries both.
   w->clear_contact_events();
   w->step(kDt);
@@ -431,4 +432,71 @@ TEST_CASE("ode adopt tracks a user's body without owning it", "[ode]") {
   CHECK(dBodyGetPosition(body)[2] == Approx(0.1).margin(1e-3));  // still there
   dGeomDestroy(geom);
   dBodyDestroy(body);
+}
+
+TEST_CASE("ode a hull of many vertices is reduced and still rests at its size", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  RigidBodyDesc d;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n;
+  d.parts.resize(1);
+  for (int i = 0; i < 500; ++i) d.parts[0].push_back(0.1 * Vector3d(n(rng), n(rng), n(rng)).normalized());
+  d.mass = 1;
+  d.principal_inertia = Vector3d::Constant(0.4 * 0.01);
+  d.position = {0, 0, 0.1};
+  const BodyId id = w->create_body(d);
+  REQUIRE(id.valid());
+  for (int i = 0; i < 3 * 240; ++i) w->step(kDt);
+  w->clear_contact_events();
+  w->step(kDt);
+  const double z = state(*w, id).position.z();
+  CHECK(z < 0.1 + 1e-4);
+  CHECK(z > 0.095);  // the reduced hull lies inside the sphere, a few per cent smaller at most
+  CHECK(impulse_on(*w, id).z() == Approx(kG * kDt).epsilon(1e-3));
+}
+
+TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  w->add_static_box({0.5, 0.05, 0.3}, {0, 0.4, 0.3});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<BodyId> ids;
+  for (int i = 0; i < 25; ++i) {
+    const Vector3d size(0.05 + 0.05 * std::abs(u(rng)), 0.05 + 0.05 * std::abs(u(rng)), 0.05 + 0.05 * std::abs(u(rng)));
+    std::vector<Vector3d> p(6 + rng() % 30);
+    for (auto& x : p) x = Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(size);
+    Vector3d mean = Vector3d::Zero();
+    for (const auto& x : p) mean += x / double(p.size());
+    for (auto& x : p) x -= mean;  // the centre of mass at the origin, roughly
+    RigidBodyDesc d;
+    d.parts = {p};
+    d.mass = 1;
+    d.principal_inertia = Vector3d::Constant(size.squaredNorm() / 9);
+    d.position = {0.2 * u(rng), 0.2 * u(rng), 0.2 + 0.25 * i};
+    d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(3 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    ids.push_back(w->create_body(d));
+    REQUIRE(ids.back().valid());
+  }
+  double worst_push = 0;
+  for (int i = 0; i < 6 * 240; ++i) {
+    w->step(kDt);
+    for (const ContactEvent& e : w->contact_events())
+      worst_push = std::min(worst_push, e.impulse.dot(e.normal) / e.impulse.norm());
+    w->clear_contact_events();
+  }
+  CHECK(worst_push > -1e-9);  // contacts only push (up to rounding)
+  w->step(kDt);
+  double ke = 0, lowest = INFINITY;
+  for (BodyId id : ids) {
+    ke += fracture::kinetic_energy(state(*w, id));
+    lowest = std::min(lowest, state(*w, id).position.z());
+  }
+  CHECK(ke < 1e-8);
+  CHECK(lowest > 0);
+  Vector3d from_static = Vector3d::Zero();
+  for (const ContactEvent& e : w->contact_events())
+    if (!e.b.valid()) from_static += e.impulse;
+  CHECK(from_static.z() == Approx(25 * kG * kDt).epsilon(1e-3));
 }

@@ -61,7 +61,9 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
   const Vec3 t = pa.rotation.transpose() * (pb.position - pa.position);
   b_points_.resize(b.vertex_count());
   for (unsigned v = 0; v < b.vertex_count(); ++v) b_points_[v] = R * b.vertex(v) + t;
-  auto b_normal = [&](unsigned f) -> Vec3 { return R * b.normal(f); };
+  b_normals_.resize(b.face_count());
+  for (unsigned f = 0; f < b.face_count(); ++f) b_normals_[f] = R * b.normal(f);
+  auto b_normal = [&](unsigned f) -> const Vec3& { return b_normals_[f]; };
   auto b_offset = [&](unsigned f) { return b.offset(f) + b_normal(f).dot(t); };
 
   // Face axes of a, then of b: separation = how far the other's deepest vertex is outside.
@@ -91,8 +93,7 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
     const Vec3 pa0 = a.vertex(ea.v0), da = a.vertex(ea.v1) - pa0;
     const Vec3 na0 = a.normal(ea.f0), na1 = a.normal(ea.f1);
     for (const auto& eb : b.edges) {
-      const Vec3 nb0 = b_normal(eb.f0), nb1 = b_normal(eb.f1);
-      if (!is_minkowski_face(na0, na1, -nb0, -nb1)) continue;
+      if (!is_minkowski_face(na0, na1, -b_normal(eb.f0), -b_normal(eb.f1))) continue;
       const Vec3 db = b_points_[eb.v1] - b_points_[eb.v0];
       Vec3 n = da.cross(db);
       const double len = n.norm();
@@ -117,9 +118,9 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
   };
 
   if (best_ea && sep_e > kRelEdgeTolerance * std::max(sep_a, sep_b) + kAbsTolerance) {
-    const auto [qa, qb] = closest_points(a.vertex(best_ea->v0), a.vertex(best_ea->v1), b_points_[best_eb->v0],
-                                         b_points_[best_eb->v1]);
-    emit(0, 0.5 * (qa + qb), -axis_e, -sep_e);
+    const Vec3 on_a = closest_points(a.vertex(best_ea->v0), a.vertex(best_ea->v1), b_points_[best_eb->v0],
+                                     b_points_[best_eb->v1]).first;
+    emit(0, on_a, -axis_e, -sep_e);
     return 1;
   }
 
@@ -153,9 +154,10 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
   // ODE's normal points from b towards a: -n for a's face, n for b's.
   const Vec3 normal = ref_is_a ? Vec3(-ref_n) : ref_n;
   int count = 0;
+  // Points on a's surface: b's incident points move onto a's reference face.
   for (const Vec3& x : clip_in_) {
     const double dist = ref_n.dot(x) - ref_d;
-    if (dist <= 0 && count < max_contacts) emit(count++, x, normal, -dist);
+    if (dist <= 0 && count < max_contacts) emit(count++, ref_is_a ? Vec3(x - dist * ref_n) : x, normal, -dist);
   }
   if (count == 0) {  // clipping missed the overlap (near an edge): the other's deepest vertex
     const double sep = ref_is_a ? sep_a : sep_b;
@@ -165,6 +167,7 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
       const Vec3 x = ref_is_a ? b_points_[v] : Vec3(a.vertex(v));
       if (ref_n.dot(x) < lowest) lowest = ref_n.dot(x), deepest = x;
     }
+    if (ref_is_a) deepest -= (ref_n.dot(deepest) - ref_d) * ref_n;
     emit(count++, deepest, normal, -sep);
   }
   return count;

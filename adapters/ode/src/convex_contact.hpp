@@ -30,14 +30,14 @@ class ConvexContact {
  public:
   /// Writes up to max_contacts contacts of penetrating a (geom g1) and b (geom g2) to out, as
   /// dCollide would: normal (unit, world) from b towards a (moving a along it separates them),
-  /// depth >= 0 (m), pos (world, m) a vertex of the incident face clipped to the reference face
-  /// (so on the incident body's surface), or the midpoint of the closest points of two edges.
+  /// depth >= 0 (m), pos (world, m) on a's surface: a vertex of the incident face clipped to the
+  /// reference face (moved onto that face when it is a's), or a's point of two crossing edges.
   /// Returns their number: 0 when the two are separated.
   int collide(const ConvexPolyhedron& a, const Placement& pa, dGeomID g1, const ConvexPolyhedron& b,
               const Placement& pb, dGeomID g2, dContactGeom* out, int max_contacts);
 
  private:
-  std::vector<Eigen::Vector3d> b_points_;  // b's vertices in a's frame
+  std::vector<Eigen::Vector3d> b_points_, b_normals_;  // b's vertices and face normals in a's frame
   std::vector<Eigen::Vector3d> clip_in_, clip_out_;
 };
 

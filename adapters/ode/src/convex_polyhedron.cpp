@@ -67,23 +67,49 @@ ConvexPolyhedron make_unit_box() {
 
 }  // namespace
 
-std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre) {
+std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre,
+                                                 unsigned max_vertices) {
   if (cloud.size() < 4) return std::nullopt;
   for (const auto& x : cloud)
     if (!x.allFinite()) return std::nullopt;
   btConvexHullComputer hull;
   hull.compute(cloud[0].data(), int(sizeof(Eigen::Vector3d)), int(cloud.size()), 0, 0);
+  if (hull.original_vertex_index.size() != hull.vertices.size()) return std::nullopt;
+  std::vector<Eigen::Vector3d> kept;  // the reduced cloud, when there are too many vertices
+  if (unsigned(hull.vertices.size()) > max_vertices) {
+    // The hull vertex furthest along each of max_vertices directions spread over the sphere
+    // (golden-angle spiral): the reduced hull keeps the extremes in every direction.
+    const double golden = M_PI * (3 - std::sqrt(5.0));
+    std::vector<int> chosen;
+    for (unsigned k = 0; k < max_vertices; ++k) {
+      const double z = 1 - (2 * k + 1.0) / max_vertices, r = std::sqrt(1 - z * z);
+      const Eigen::Vector3d dir(r * std::cos(golden * k), r * std::sin(golden * k), z);
+      int best = hull.original_vertex_index[0];
+      for (int v = 0; v < hull.vertices.size(); ++v)
+        if (cloud[std::size_t(hull.original_vertex_index[v])].dot(dir) > cloud[std::size_t(best)].dot(dir))
+          best = hull.original_vertex_index[v];
+      chosen.push_back(best);
+    }
+    std::sort(chosen.begin(), chosen.end());
+    chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+    for (int i : chosen) kept.push_back(cloud[std::size_t(i)]);
+    if (kept.size() < 4) return std::nullopt;
+    hull.compute(kept[0].data(), int(sizeof(Eigen::Vector3d)), int(kept.size()), 0, 0);
+    if (hull.original_vertex_index.size() != hull.vertices.size()) return std::nullopt;
+  }
+  const std::vector<Eigen::Vector3d>& source = kept.empty() ? cloud : kept;
   const int vertices = hull.vertices.size(), faces = hull.faces.size();
-  if (vertices < 4 || faces < 4 || hull.original_vertex_index.size() != vertices) return std::nullopt;
+  if (vertices < 4 || faces < 4) return std::nullopt;
 
   // The caller's exact points (the hull computer rounds to its integer grid), re-centred.
+  auto point = [&](int v) -> const Eigen::Vector3d& { return source[std::size_t(hull.original_vertex_index[v])]; };
   centre.setZero();
-  for (int v = 0; v < vertices; ++v) centre += cloud[std::size_t(hull.original_vertex_index[v])];
+  for (int v = 0; v < vertices; ++v) centre += point(v);
   centre /= vertices;
   ConvexPolyhedron p;
   double extent = 0;
   for (int v = 0; v < vertices; ++v) {
-    const Eigen::Vector3d x = cloud[std::size_t(hull.original_vertex_index[v])] - centre;
+    const Eigen::Vector3d x = point(v) - centre;
     extent = std::max(extent, x.norm());
     p.points.insert(p.points.end(), {x.x(), x.y(), x.z()});
   }

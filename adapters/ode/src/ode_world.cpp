@@ -120,7 +120,7 @@ BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
   std::vector<Eigen::Vector3d> centres;
   for (const auto& cloud : desc.parts) {
     Eigen::Vector3d centre;
-    auto hull = detail::make_convex_hull(cloud, centre);
+    auto hull = detail::make_convex_hull(cloud, centre, kMaxHullVertices);
     if (!hull) return {};
     parts.push_back({nullptr, std::make_unique<detail::ConvexPolyhedron>(std::move(*hull))});
     centres.push_back(centre);

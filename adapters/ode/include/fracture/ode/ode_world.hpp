@@ -66,6 +66,9 @@ class ConvexContact;
 class OdeWorld final : public World {
  public:
   static constexpr int kMaxContactsPerPair = 4;       ///< contact points kept per geom pair
+  /// Hull vertices kept per part: larger hulls are reduced to their extremes along this many
+  /// directions (the SAT contact cost grows with the product of the two hulls' edge counts).
+  static constexpr unsigned kMaxHullVertices = 64;
   static constexpr int kMaxRawContacts = 64;          ///< points asked from dCollide before reduction
   static constexpr double kDefaultFriction = 0.5;     ///< for geoms the adapter knows nothing about
   static constexpr double kBounceVelocity = 0.1;      ///< (m/s) below this approach speed nothing bounces
