@@ -296,6 +296,12 @@ BulletWorld::BulletWorld(btDiscreteDynamicsWorld& world) : impl_(std::make_uniqu
 
 std::unique_ptr<BulletWorld> BulletWorld::make_default(const Eigen::Vector3d& gravity) {
   auto owned = std::make_unique<OwnedWorld>();
+  // Bullet's convex-plane and convex-convex algorithms find one point per step; a box sliding at
+  // 2 m/s at 60 Hz outruns its manifold (points break after 2 cm of drift) and rocks on one
+  // corner, 3 cm deep. Perturbed extra points (when a manifold has fewer than 3) keep it flat:
+  // 0.7 mm deep on a plane, 1 mm on a box (tests/bullet, "sliding").
+  owned->configuration.setPlaneConvexMultipointIterations(3, 3);
+  owned->configuration.setConvexConvexMultipointIterations(3, 3);
   owned->world.setGravity(to_bt(gravity));
   btDiscreteDynamicsWorld& world = owned->world;
   std::unique_ptr<BulletWorld> out(new BulletWorld(world));
@@ -310,9 +316,12 @@ int BulletWorld::step(double dt, int max_substeps, double fixed_dt) {
     impl_->error = "step: dt must be positive and finite, fixed_dt >= 0";
     return 0;
   }
-  const double fixed = fixed_dt > 0 ? fixed_dt : dt;
-  impl_->configured_dt = fixed;
-  return impl_->world.stepSimulation(btScalar(dt), max_substeps, btScalar(fixed));
+  if (fixed_dt == 0) {  // exactly one substep of dt, without Bullet's time accumulator (whose
+    impl_->configured_dt = dt;  // float remainder can swallow a step when dt changes)
+    return impl_->world.stepSimulation(btScalar(dt), 0);
+  }
+  impl_->configured_dt = fixed_dt;
+  return impl_->world.stepSimulation(btScalar(dt), max_substeps, btScalar(fixed_dt));
 }
 
 BodyId BulletWorld::adopt(btRigidBody* body) {

@@ -85,12 +85,17 @@ class BulletWorld final : public World {
   explicit BulletWorld(btDiscreteDynamicsWorld& world);
   /// A self-contained world (btDbvtBroadphase, btCollisionDispatcher on a
   /// btDefaultCollisionConfiguration, btSequentialImpulseConstraintSolver) with `gravity` (m/s^2).
+  /// Its configuration adds perturbed contact points to convex-plane and convex-convex manifolds
+  /// with fewer than 3 (set*MultipointIterations(3, 3)): without them sliding debris rocks on one
+  /// corner (measured in bullet_world.cpp); do the same in a world of your own.
   static std::unique_ptr<BulletWorld> make_default(const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81));
   ~BulletWorld() override;
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;
 
-  /// stepSimulation(dt (s), max_substeps, fixed_dt (s), 0: dt); returns the substeps taken.
+  /// Steps the world by dt (s): fixed_dt = 0 takes exactly one substep of dt (max_substeps is
+  /// then ignored); fixed_dt > 0 is stepSimulation(dt, max_substeps, fixed_dt), Bullet's fixed
+  /// substeps with its time accumulator. Returns the substeps taken (0 for a bad dt).
   int step(double dt, int max_substeps = 1, double fixed_dt = 0);
 
   /// Tracks a body of the user's that is in the world (e.g. a prop): it gets an id, a state and
