@@ -136,9 +136,13 @@ if(TARGET fracture_tool)
     impact ${_fem_data}/block.node --material cheese --point 1 0.5 1 --impulse 0 0 -5)
   fracture_tool_test(fracture_spot 0 "\"fractured\": true.*\"all_surfaces_closed\": true.*\"hash\": \"[0-9a-f]+\""
     fracture ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --material glass --point 0 0 -1 --impulse 0 0 3000
-    --velocity 0 0 -2 --out ${CMAKE_CURRENT_BINARY_DIR}/spot_pieces)
+    --velocity 0 0 -2 --strength 0 --out ${CMAKE_CURRENT_BINARY_DIR}/spot_pieces)
   fracture_tool_test(fracture_touch 0 "\"fractured\": false.*\"reason\": \"two pieces"
-    fracture ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --material glass --point 0 0 -1 --impulse 0 0 3)
+    fracture ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --material glass --point 0 0 -1 --impulse 0 0 3 --strength 0)
+  fracture_tool_test(fracture_below_strength 0 "\"fractured\": false.*\"max_principal_stress\": [0-9.e+]+.*\"reason\": \"the largest principal stress"
+    fracture ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --material glass --point 0 0 -1 --impulse 0 0 3000)
+  fracture_tool_test(fracture_bad_strength 2 "\"error\": \"--strength"
+    fracture ${FRACTURE_ASSETS_DIR}/spot.obj --material glass --point 0 0 -1 --impulse 0 0 3 --strength -5)
   fracture_tool_test(fracture_bad_cut 2 "\"error\": \"unknown cut placement"
     fracture ${FRACTURE_ASSETS_DIR}/spot.obj --material glass --point 0 0 -1 --impulse 0 0 3 --cut zigzag)
   fracture_tool_test(fracture_bad_toughness 2 "\"error\": \"--Gc"

@@ -26,6 +26,7 @@ struct FractureOptions {
   FemMeshOptions mesh;
   std::string material, cut = "midpoint", out;
   double toughness = 0;
+  double strength = -1;  // < 0: the material's
   std::vector<double> point, impulse, velocity;
   std::uint64_t seed = 1;
   int max_points = 256;
@@ -102,10 +103,12 @@ int run_fracture(const FractureOptions& o) {
   settings.toughness = o.toughness;
   settings.seed = o.seed;
   settings.max_points = o.max_points;
+  settings.tensile_strength = o.strength;
   if (o.cut == "midpoint") settings.cut = CutPlacement::Midpoint;
   else if (o.cut == "bisector") settings.cut = CutPlacement::Bisector;
   else return report_bad_input("unknown cut placement '" + o.cut + "' (known: midpoint, bisector)");
   if (o.toughness != 0 && !(o.toughness > 0 && std::isfinite(o.toughness))) return report_bad_input("--Gc must be a positive number of J/m^2");
+  if (o.strength != -1 && !(o.strength >= 0 && std::isfinite(o.strength))) return report_bad_input("--strength must be a number of Pa >= 0");
 
   Result<TetMesh<double>> mesh = load_body_mesh(o.mesh);
   if (!mesh) return report_bad_input(mesh.error().message);
@@ -162,6 +165,7 @@ int run_fracture(const FractureOptions& o) {
   json.add("fractured", r.fractured).add("pieces", static_cast<int>(r.fractured ? r.pieces.size() : 1)).add("points", r.points);
   json.add("points_budget_reached", r.points_budget_reached);
   json.add("strain_energy", r.strain_energy).add("fracture_energy", r.fracture_energy);
+  json.add("max_principal_stress", r.max_principal_stress);
   json.add("volume_rel_error", b.volume).add("linear_momentum_rel_error", b.linear).add("angular_momentum_rel_error", b.angular);
   json.add("energy_balance_rel_error", b.energy).add("all_surfaces_closed", b.surfaces_closed);
   if (r.fractured) json.add("min_piece_volume", b.min_piece_volume); else json.null("min_piece_volume");
@@ -192,6 +196,7 @@ void add_fracture_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--velocity", o->velocity, "Body velocity before the impact VX VY VZ (m/s)")->expected(3);
   cmd->add_option("--seed", o->seed, "Seed of the fracture points (default 1)");
   cmd->add_option("--cut", o->cut, "Cut placement: midpoint (default) or bisector");
+  cmd->add_option("--strength", o->strength, "Tensile strength (Pa) instead of the material's; 0: energy criterion only");
   cmd->add_option("--max-points", o->max_points, "Budget of fracture points (default 256)");
   cmd->add_option("--out", o->out, "Write each piece as OBJ (crack faces in group 'crack') and pieces.vtk here");
   auto* target = cmd->add_option("--target-tets", o->mesh.target_tets, "OBJ input: approximate number of tets (default 10000)");

@@ -57,6 +57,9 @@ struct FractureSettings {
   double min_piece_volume = 0;             ///< (m^3); 0 uses min_piece_volume_fraction
   double min_piece_volume_fraction = 1e-4; ///< of the body's volume, when min_piece_volume is 0
   bool always_break = false;               ///< the thesis: break into two at least, whatever the energy
+  /// (Pa) a crack needs a principal stress above this somewhere; < 0: the material's tensile
+  /// strength; 0: no stress criterion (the energy alone decides, the thesis)
+  double tensile_strength = -1;
 };
 
 /// The outcome of one fracture event.
@@ -67,6 +70,7 @@ struct FractureResult {
   std::string reason;              ///< why the body did not break (empty when it did)
   double strain_energy = 0;        ///< E_S (J)
   double available_energy = 0;     ///< eta E_S (J)
+  double max_principal_stress = 0; ///< the largest principal stress of any tet (Pa, tension positive)
   double fracture_energy = 0;      ///< E_F = Gc A_F of the final cracks (J)
   double crack_area = 0;           ///< A_F (m^2)
   double incremental_crack_area = 0;  ///< A_F as the point loop tracked it: crack_area to rounding when no piece was merged
@@ -128,6 +132,14 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   FractureResult<Scalar> r;
   r.strain_energy = energy.total;
   r.available_energy = settings.eta * energy.total;
+  // Stress criterion: no crack starts where the material holds.
+  const double strength = settings.tensile_strength < 0 ? material.tensile_strength : settings.tensile_strength;
+  if (energy.principal_stresses.rows() == T) r.max_principal_stress = static_cast<double>(energy.principal_stresses.col(0).maxCoeff());
+  if (strength > 0 && r.max_principal_stress <= strength && !settings.always_break) {
+    r.reason = "the largest principal stress (" + std::to_string(r.max_principal_stress * 1e-6) + " MPa) is below the tensile strength (" +
+               std::to_string(strength * 1e-6) + " MPa)";
+    return r;
+  }
 
   // Sampling distribution and, for the weighted distance, each tet's scale.
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> volume(T);

@@ -68,6 +68,7 @@ TEST_CASE("Fractures of spot and fandisk conserve volume, momentum and energy, w
     fracture::FractureSettings settings;
     settings.seed = seed;
     settings.toughness = 1.0;  // weak enough that these impacts give tens of pieces
+    settings.tensile_strength = 0;  // the energy alone decides
     fracture::RigidMotion<double> motion;
     motion.center = body.mass.center;
     motion.linear_velocity = -direction.normalized() * 2.0;  // rebounding
@@ -90,6 +91,7 @@ TEST_CASE("A gentle touch does not break spot - a harder one gives more pieces",
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       fracture::FractureSettings settings;
       settings.seed = seed;
+      settings.tensile_strength = 0;  // the energy criterion alone
       auto r = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
       REQUIRE(r.ok());
       UNSCOPED_INFO(speed << " m/s seed " << seed << ": E_S " << r->strain_energy << " J, " << r->points << " points, " << r->pieces.size() << " pieces");
@@ -101,4 +103,23 @@ TEST_CASE("A gentle touch does not break spot - a harder one gives more pieces",
   const double slow = count(0.3), fast = count(1.0);
   INFO("mean pieces at 0.3 m/s: " << slow << ", at 1 m/s: " << fast);
   CHECK(fast > slow);
+}
+
+TEST_CASE("The stress criterion: no crack while the largest principal stress is below the strength", "[fracture][pipeline]") {
+  const auto& body = prepared("spot.obj");
+  const fracture::Material glass = fracture::materials::glass();
+  const auto energy = impact(body, Vec3(0, 0, -1), 1.0);
+  fracture::FractureSettings settings;  // the material's strength: 45 MPa
+  auto held = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
+  REQUIRE(held.ok());
+  INFO("max principal stress " << held->max_principal_stress << " Pa, E_S " << held->strain_energy << " J");
+  CHECK_FALSE(held->fractured);
+  CHECK(held->max_principal_stress > 0);
+  CHECK(held->max_principal_stress < glass.tensile_strength);
+  CHECK_THAT(held->reason, Catch::Contains("principal stress"));
+  // The same field breaks a material that holds less than that stress.
+  settings.tensile_strength = 0.5 * held->max_principal_stress;
+  auto broke = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
+  REQUIRE(broke.ok());
+  CHECK(broke->fractured);
 }
