@@ -188,6 +188,7 @@ TEST_CASE("BulletWorld sleeping bodies report no (stale) contact events", "[bull
   REQUIRE(w->rigid_body(box)->getActivationState() == ISLAND_SLEEPING);
   w->step(1.0 / 60);
   CHECK(w->contact_events().size == 0);
+  w->clear_contact_events();
   w->rigid_body(box)->activate();
   w->step(1.0 / 60);
   CHECK(impulse_on(*w, box).z() == Approx(g / 60).epsilon(1e-2));

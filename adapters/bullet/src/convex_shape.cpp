@@ -76,25 +76,29 @@ std::vector<Vector3d> vertices_of(const btConvexHullComputer& hull) {
 ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& settings) {
   ShrunkHull out;
   if (points.empty()) return out;
-  const int count = int(points.size());
   const int stride = int(sizeof(Vector3d));
+  const int max_vertices = std::max(4, settings.max_vertices);
   btConvexHullComputer hull;
+  hull.compute(points[0].data(), stride, int(points.size()), 0, 0);
+  std::vector<Vector3d> input = vertices_of(hull);
+  out.hull_vertices = int(input.size());
+  // Bullet's shrink costs about 10 us per vertex and multiplies the vertices (each vertex where
+  // more than 3 faces meet splits), so it gets at most max_vertices of them.
+  if (int(input.size()) > max_vertices) input = support_vertices(input, max_vertices);
   // The shrink is clamped by Bullet to inner_radius_fraction × (distance from the hull's volume
   // centroid to its nearest face); it returns the amount actually applied, which is the margin.
   const double margin = std::max(0.0, settings.margin);
-  const double shift = hull.compute(points[0].data(), stride, count, btScalar(margin),
+  const double shift = hull.compute(input[0].data(), stride, int(input.size()), btScalar(margin),
                                     btScalar(std::max(0.0, settings.inner_radius_fraction)));
   out.margin = shift;
   if (!(shift > 0)) {
     // Flat, a segment or a point (no volume to shrink into), or the shrink failed: keep the hull
     // as it is and let the margin thicken it (Bullet needs a margin > 0 for such shapes).
-    hull.compute(points[0].data(), stride, count, 0, 0);
+    hull.compute(input[0].data(), stride, int(input.size()), 0, 0);
     out.degenerate = margin > 0;
     out.margin = margin;
   }
   out.vertices = vertices_of(hull);
-  out.hull_vertices = int(out.vertices.size());
-  const int max_vertices = std::max(4, settings.max_vertices);
   if (!out.degenerate && int(out.vertices.size()) > max_vertices) {
     out.vertices = support_vertices(out.vertices, max_vertices);
     hull.compute(out.vertices[0].data(), stride, int(out.vertices.size()), 0, 0);  // its faces

@@ -20,9 +20,10 @@ struct HullSettings {
   double margin = 0.004;
   /// The margin never exceeds this fraction of the hull's inner radius (dimensionless).
   double inner_radius_fraction = 0.25;
-  /// Hulls with more vertices are reduced to at most this many (the support vertices of the
-  /// shrunk hull in that many directions spread evenly over the sphere), so the reduced hull lies
-  /// inside the shrunk one: a reduced piece never overlaps its neighbours more than the input did.
+  /// Hulls with more vertices are reduced to at most this many: the support vertices in that
+  /// many directions spread evenly over the sphere, taken of the input's hull before the shrink
+  /// (which is slow and splits vertices) and of the shrunk hull after it. The result lies inside
+  /// the shrunk input hull: a reduced piece never overlaps its neighbours more than the input did.
   int max_vertices = 48;
 };
 
@@ -33,7 +34,7 @@ struct ShrunkHull {
   /// Distance from the input frame's origin to the nearest face of the collision surface (m);
   /// <= 0 when the origin is not inside (or the hull is degenerate).
   double origin_inner_radius = 0;
-  int hull_vertices = 0;    ///< vertex count of the shrunk hull before any reduction
+  int hull_vertices = 0;    ///< vertex count of the input's hull
   bool degenerate = false;  ///< flat, a segment or a point: kept unshrunk, thickened by the margin
 };
 
