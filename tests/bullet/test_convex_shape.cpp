@@ -88,8 +88,8 @@ TEST_CASE("shrink_hull: many hull vertices are reduced to a hull inside the shru
   CHECK(h.vertices.size() >= 30);
   // The support directions keep the extreme vertices: every kept vertex is on the shrunk sphere.
   for (const Vector3d& v : h.vertices) CHECK(v.norm() <= r - h.margin + 1e-4);
-  // The reduced hull loses little volume (measured: 0.90 of the shrunk hull, from 1580 vertices:
-  // shrinking a finely faceted hull multiplies its vertices, so reduce after shrinking).
+  // The reduced hull loses little volume: measured 0.89 of the unreduced shrunk hull (which has
+  // 1580 vertices: shrinking a finely faceted hull splits its vertices).
   const double full = fracture::bullet::hull_volume(points);
   s.max_vertices = 100000;
   const ShrunkHull all = shrink_hull(points, s);
