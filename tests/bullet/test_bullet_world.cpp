@@ -267,6 +267,19 @@ TEST_CASE("BulletWorld hulls are shrunk by the margin: a box rests at its half h
   }
 }
 
+TEST_CASE("BulletWorld a stack of hull boxes rests at its exact heights and falls asleep", "[bullet]") {
+  // Without make_default's multipoint contacts this stack topples (measured).
+  auto w = BulletWorld::make_default();
+  w->add_static_box({5, 5, 0.5}, {0, 0, -0.5});
+  std::vector<BodyId> ids;
+  for (int k = 0; k < 3; ++k) ids.push_back(w->create_body(cube_desc(0.1, 1, {0, 0, 0.101 + 0.2 * k})));
+  run(*w, 6.0, 1.0 / 60);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(w->body_state(ids[k])->position.z() == Approx(0.1 + 0.2 * k).margin(1.5e-3));
+    CHECK(w->rigid_body(ids[k])->getActivationState() == ISLAND_SLEEPING);
+  }
+}
+
 TEST_CASE("BulletWorld siblings created overlapping do not push each other apart", "[bullet]") {
   auto w = BulletWorld::make_default(Vector3d::Zero());
   for (std::uint64_t group_b : {7, 8, 0}) {

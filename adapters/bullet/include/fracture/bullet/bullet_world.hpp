@@ -40,8 +40,10 @@
 // principal inertia exactly from the desc (setMassProps, never calculateLocalInertia); friction
 // and restitution from the desc. Bullet combines coefficients as products, so the static helpers
 // default to friction 1 and restitution 1: the dynamic body's coefficients are the contact's.
-// Polyhedral features (initializePolyhedralFeatures) are not initialised: see README for the
-// measurement. CCD (single-hull bodies only: Bullet sweeps convex shapes, never compounds): the
+// Polyhedral features (initializePolyhedralFeatures) are not initialised: Bullet's polyhedral
+// clipping works on the hull without its margin, so shrunk hulls sink by it (measured: a stack
+// of three 20 cm boxes rests 4, 12 and 21 mm low with them, within 1 mm without) and it costs
+// about 4 times more per step. CCD (single-hull bodies only: Bullet sweeps convex shapes, never compounds): the
 // motion threshold is the distance r from the centre of mass to the nearest face of the collision
 // hull, so CCD runs only in substeps where a body moves more than r (no tunnelling can happen
 // below that), and the swept sphere has radius 0.9 r so it fits inside the body and never stops
@@ -70,11 +72,13 @@ namespace fracture::bullet {
 /// How create_body builds bodies (read at each create_body).
 struct BodySettings {
   HullSettings hull;  ///< collision margin (m) and hull reduction
-  /// Bullet puts a body to sleep after 2 s (gDeactivationTime) below both thresholds. Bullet's
-  /// defaults (0.8 m/s, 1 rad/s) suit metre-sized props; debris of centimetres would freeze
-  /// while still visibly moving.
+  /// Bullet puts an island to sleep once all its bodies have stayed 2 s (gDeactivationTime)
+  /// below both thresholds. Bullet's 0.8 m/s suits metre-sized props; centimetre debris would
+  /// freeze while visibly sliding or rolling, hence 0.1 m/s. The angular threshold stays at
+  /// Bullet's 1 rad/s: resting hulls rock at up to 0.5 rad/s (contact jitter, measured on a
+  /// stack of three 20 cm boxes), which a lower one would mistake for motion, keeping piles awake.
   double linear_sleeping_threshold = 0.1;   ///< (m/s)
-  double angular_sleeping_threshold = 0.2;  ///< (rad/s)
+  double angular_sleeping_threshold = 1.0;  ///< (rad/s)
   bool ccd = true;  ///< continuous collision detection for single-hull bodies (see the header comment)
 };
 
