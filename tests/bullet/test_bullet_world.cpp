@@ -216,7 +216,10 @@ TEST_CASE("BulletWorld box dropped from 1 m without restitution: the impact impu
 }
 
 TEST_CASE("BulletWorld sliding box: the friction impulse opposes the velocity", "[bullet]") {
+  const bool two_directions = GENERATE(false, true);  // Bullet's default is one friction direction
+  INFO("SOLVER_USE_2_FRICTION_DIRECTIONS " << two_directions);
   auto w = BulletWorld::make_default();
+  if (two_directions) w->dynamics_world().getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   w->add_ground_plane({0, 0, 1}, 0);  // friction 1: the box's 0.5 is the contact's (Bullet multiplies)
   const double m = 1.5, mu = 0.5, dt = 1.0 / 60;
   RigidBodyDesc d = cube_desc(0.1, m, {0, 0, 0.1});

@@ -43,11 +43,12 @@
 // Polyhedral features (initializePolyhedralFeatures) are not initialised: Bullet's polyhedral
 // clipping works on the hull without its margin, so shrunk hulls sink by it (measured: a stack
 // of three 20 cm boxes rests 4, 12 and 21 mm low with them, within 1 mm without) and it costs
-// about 4 times more per step. CCD (single-hull bodies only: Bullet sweeps convex shapes, never compounds): the
-// motion threshold is the distance r from the centre of mass to the nearest face of the collision
-// hull, so CCD runs only in substeps where a body moves more than r (no tunnelling can happen
-// below that), and the swept sphere has radius 0.9 r so it fits inside the body and never stops
-// it before its surface touches.
+// about 4 times more per step.
+// CCD (single-hull bodies only: Bullet sweeps convex shapes, never compounds): the motion
+// threshold is the distance r from the centre of mass to the nearest face of the collision hull,
+// so CCD runs only in substeps where a body moves more than r (below that it cannot cross a wall
+// without overlapping it after some substep), and the swept sphere has radius 0.9 r so it fits
+// inside the body and never stops it before its surface touches.
 //
 // Ids: slot index + generation (never 0). Bodies the adapter created (create_body,
 // add_static_box, add_ground_plane) are owned and deleted by destroy_body; adopted bodies are the

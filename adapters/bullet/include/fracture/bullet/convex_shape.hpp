@@ -4,6 +4,8 @@
 // shape swept by a sphere of that radius), so the hull is shrunk by the margin first
 // (btConvexHullComputer moves each face inwards along its normal). Flat faces then lie exactly on
 // the input hull's faces; edges and corners are rounded by the margin, never outside the hull.
+// btConvexHullComputer works on integer coordinates (1/10216 of the input's extent per axis), so
+// "exactly" means to about 1e-4 of the part's size.
 
 #include <Eigen/Core>
 #include <memory>
