@@ -81,9 +81,7 @@ inline Status scan_obj(const std::string& path, const std::string& text) {
   return {};
 }
 
-inline Result<TriMesh<double>> read_obj_impl(const std::string& path) {
-  std::string text;
-  if (Status s = read_text_file(path, text); !s) return s.error();
+inline Result<TriMesh<double>> parse_obj_impl(const std::string& path, const std::string& text) {
   if (Status s = scan_obj(path, text); !s) return s.error();
 
   tinyobj::attrib_t attrib;
@@ -137,6 +135,12 @@ inline Result<TriMesh<double>> read_obj_impl(const std::string& path) {
   return mesh;
 }
 
+inline Result<TriMesh<double>> read_obj_impl(const std::string& path) {
+  std::string text;
+  if (Status s = read_text_file(path, text); !s) return s.error();
+  return parse_obj_impl(path, text);
+}
+
 }  // namespace detail
 
 /// Reads a triangle surface from a Wavefront OBJ file with tinyobjloader (float build:
@@ -154,6 +158,16 @@ inline Result<TriMesh<double>> read_obj(const std::string& path) {
     return detail::read_obj_impl(path);
   } catch (...) {
     return detail::error_from_exception("reading '" + path + "'");
+  }
+}
+
+/// As read_obj, from OBJ text held in memory (e.g. a mesh embedded in a program); `name` stands
+/// for the file name in error messages.
+inline Result<TriMesh<double>> parse_obj(const std::string& text, const std::string& name = "OBJ text") {
+  try {
+    return detail::parse_obj_impl(name, text);
+  } catch (...) {
+    return detail::error_from_exception("parsing " + name);
   }
 }
 

@@ -20,10 +20,12 @@ namespace fracture {
 
 /// How far to decompose.
 struct ConvexPartsSettings {
-  int max_parts = 8;                  ///< budget of parts (each becomes one convex hull)
-  double max_outside_fraction = 0.04; ///< a part with more node-pair midpoints outside it than this is cut
-  int samples = 128;                  ///< node pairs tested per part
-  int min_tets = 8;                   ///< parts with fewer tets are never cut
+  int max_parts = 6;                  ///< budget of parts (each becomes one convex hull)
+  /// A part with more node-pair midpoints outside it than this is cut. Pieces cut at tet
+  /// midpoints have jagged faces that put a few per cent outside; 0.15 cuts only the clearly concave.
+  double max_outside_fraction = 0.15;
+  int samples = 64;                   ///< node pairs tested per part
+  int min_tets = 32;                  ///< parts with fewer tets are never cut
   std::uint64_t seed = 0x5eed;        ///< of the pair sampling
 };
 
@@ -32,7 +34,7 @@ template <class Scalar = double>
 struct ConvexParts {
   std::vector<std::vector<Eigen::Vector3d>> points;  ///< per part, its nodes
   std::vector<std::vector<int>> tets;                ///< per part, its tets of the input mesh
-  std::vector<double> outside_fraction;              ///< per part, the measured fraction (0: convex as far as sampled)
+  std::vector<double> outside_fraction;              ///< per part, the measured fraction (0: convex as far as sampled, or too small to cut)
 };
 
 namespace detail {
@@ -48,26 +50,46 @@ double outside_fraction(const TetMesh<Scalar>& mesh, const std::vector<int>& par
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   if (nodes.size() < 5) return 0;
-  struct Box {
-    Vec3 lo, hi;
-  };
-  std::vector<Box> boxes(part.size());
+  // Tets bucketed in a uniform grid of about one cell per tet, so locating a point is O(1).
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  std::vector<Vec3> tlo(part.size()), thi(part.size());
   for (size_t i = 0; i < part.size(); ++i) {
-    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    tlo[i] = Vec3::Constant(1e300);
+    thi[i] = Vec3::Constant(-1e300);
     for (int k = 0; k < 4; ++k) {
       const Vec3 x = mesh.nodes.row(mesh.tets(part[i], k)).transpose().template cast<double>();
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
+      tlo[i] = tlo[i].cwiseMin(x);
+      thi[i] = thi[i].cwiseMax(x);
     }
-    boxes[i] = {lo, hi};
+    lo = lo.cwiseMin(tlo[i]);
+    hi = hi.cwiseMax(thi[i]);
   }
+  const Vec3 extent = (hi - lo).cwiseMax(1e-12 * (hi - lo).maxCoeff() + 1e-300);
+  const double cell = std::cbrt(extent.prod() / static_cast<double>(part.size()));
+  Eigen::Vector3i dims;
+  for (int a = 0; a < 3; ++a) dims(a) = std::clamp(static_cast<int>(extent(a) / cell) + 1, 1, 256);
+  auto cell_of = [&](const Vec3& p, int a) { return std::clamp(static_cast<int>((p(a) - lo(a)) / extent(a) * dims(a)), 0, dims(a) - 1); };
+  // Compressed rows: count, prefix-sum, fill (no allocation per cell).
+  std::vector<int> start(static_cast<size_t>(dims.prod()) + 1, 0), bucket;
+  auto for_cells = [&](size_t i, auto&& f) {
+    for (int z = cell_of(tlo[i], 2); z <= cell_of(thi[i], 2); ++z)
+      for (int y = cell_of(tlo[i], 1); y <= cell_of(thi[i], 1); ++y)
+        for (int x = cell_of(tlo[i], 0); x <= cell_of(thi[i], 0); ++x) f(static_cast<size_t>((z * dims(1) + y) * dims(0) + x));
+  };
+  for (size_t i = 0; i < part.size(); ++i) for_cells(i, [&](size_t c) { ++start[c + 1]; });
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  bucket.resize(static_cast<size_t>(start.back()));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t i = 0; i < part.size(); ++i) for_cells(i, [&](size_t c) { bucket[static_cast<size_t>(fill[c]++)] = static_cast<int>(i); });
   auto inside = [&](const Vec3& p) {
-    for (size_t i = 0; i < part.size(); ++i) {
-      const Box& b = boxes[i];
-      if ((p.array() < b.lo.array()).any() || (p.array() > b.hi.array()).any()) continue;
+    const size_t c = static_cast<size_t>((cell_of(p, 2) * dims(1) + cell_of(p, 1)) * dims(0) + cell_of(p, 0));
+    for (int j = start[c]; j < start[c + 1]; ++j) {
+      const int i = bucket[static_cast<size_t>(j)];
+      if ((p.array() < tlo[static_cast<size_t>(i)].array()).any() || (p.array() > thi[static_cast<size_t>(i)].array()).any()) continue;
+      const int t = part[static_cast<size_t>(i)];
       Eigen::Matrix3d D;
-      const Vec3 x0 = mesh.nodes.row(mesh.tets(part[i], 0)).transpose().template cast<double>();
-      for (int k = 0; k < 3; ++k) D.col(k) = mesh.nodes.row(mesh.tets(part[i], k + 1)).transpose().template cast<double>() - x0;
+      const Vec3 x0 = mesh.nodes.row(mesh.tets(t, 0)).transpose().template cast<double>();
+      for (int k = 0; k < 3; ++k) D.col(k) = mesh.nodes.row(mesh.tets(t, k + 1)).transpose().template cast<double>() - x0;
       const Vec3 w = D.partialPivLu().solve(p - x0);
       const double tol = -1e-9;
       if (w.minCoeff() >= tol && w.sum() <= 1 - tol) return true;
@@ -122,7 +144,12 @@ ConvexParts<Scalar> convex_parts(const TetMesh<Scalar>& mesh, const ConvexPartsS
   std::vector<std::vector<int>> parts(1);
   parts[0].resize(static_cast<size_t>(mesh.num_tets()));
   std::iota(parts[0].begin(), parts[0].end(), 0);
-  std::vector<double> fraction{detail::outside_fraction(mesh, parts[0], settings.samples, rng)};
+  // Parts too small to be cut are not measured (their fraction is reported as 0).
+  auto measure = [&](const std::vector<int>& part) {
+    return static_cast<int>(part.size()) >= 2 * settings.min_tets && settings.max_parts > 1
+               ? detail::outside_fraction(mesh, part, settings.samples, rng) : 0.0;
+  };
+  std::vector<double> fraction{measure(parts[0])};
   std::vector<int> lo, hi;
   while (static_cast<int>(parts.size()) < settings.max_parts) {
     // The most concave part that may still be cut.
@@ -134,9 +161,9 @@ ConvexParts<Scalar> convex_parts(const TetMesh<Scalar>& mesh, const ConvexPartsS
     if (worst < 0) break;
     detail::cut_part(mesh, parts[static_cast<size_t>(worst)], lo, hi);
     parts[static_cast<size_t>(worst)] = lo;
-    fraction[static_cast<size_t>(worst)] = detail::outside_fraction(mesh, lo, settings.samples, rng);
+    fraction[static_cast<size_t>(worst)] = measure(lo);
     parts.push_back(hi);
-    fraction.push_back(detail::outside_fraction(mesh, hi, settings.samples, rng));
+    fraction.push_back(measure(hi));
   }
   std::vector<int> stamp(static_cast<size_t>(mesh.num_nodes()), -1);
   for (size_t i = 0; i < parts.size(); ++i) {

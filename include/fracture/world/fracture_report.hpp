@@ -31,6 +31,7 @@ struct FractureTimings {
   double solve = 0;     ///< quasi-static solve and strain energy
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
   double world = 0;     ///< collision parts, removing the body and creating the pieces
+  double parts = 0;     ///< of which convex_parts (the rest is the engine's: hulls, shapes, bodies)
   double total = 0;
 };
 
@@ -51,6 +52,7 @@ struct FractureEvent {
   bool points_budget_reached = false;
   std::uint64_t hash = 0;            ///< hash_pieces of the result: same inputs, same seed, same hash
   std::uint64_t seed = 0;            ///< the seed the event used
+  int collision_parts = 0;           ///< convex hulls of all the pieces (a concave piece gets several)
   FractureTimings ms;
   std::shared_ptr<const FractureResult<double>> result;  ///< the pieces' meshes and surfaces (parent's rest frame), velocities, mass
 };

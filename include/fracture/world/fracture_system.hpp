@@ -83,6 +83,9 @@ struct FractureSystemSettings {
   std::optional<Material> default_other_material;
   bool cap_energy = true;  ///< SPEC §3: E_S never exceeds this body's share of the kinetic energy the collision removed
   int max_contacts = 16;   ///< contact points per impact (the strongest; weaker ones join their nearest)
+  /// (s) the steps of one impact are gathered until a step without one, or for this long at most:
+  /// an engine may spread a collision over several steps (ODE's soft contacts, small steps).
+  double max_impact_duration = 0.05;
   ImpactLoadSettings load;
   SolveSettings solve;     ///< Linear by default: contacts are taken into the body's rest frame, so no rigid rotation reaches the solve
   PrepareSettings prepare; ///< solver backend of the factorization
@@ -157,12 +160,20 @@ class FractureSystem {
     double friction = 0.5, restitution = 0;  // passed on to the pieces
     long long tets = 0;  // counted in prepared_tets_ once prepared
   };
+  // An impact: the contacts of the consecutive steps in which a body was hit harder than resting
+  // contact (an engine may spread one collision over several steps).
   struct Candidate {
     BodyId body, other;
     double other_inverse_mass = 0;
-    double other_impulse = -1;  // |impulse| of the strongest contact with `other`
-    std::vector<Contact> contacts;  // world frame, impulse received by `body`, normal into it
-    Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+    double other_impulse = -1;      // |impulse| of the strongest contact with `other`
+    std::vector<Contact> contacts;  // rest frame of the body: impulse received, normal into it
+    Eigen::Vector3d impulse = Eigen::Vector3d::Zero();       // total, world (N s)
+    Eigen::Vector3d point_sum = Eigen::Vector3d::Zero();     // world points weighted by |impulse|
+    double weight = 0;
+    Eigen::Vector3d v0 = Eigen::Vector3d::Zero(), w0 = Eigen::Vector3d::Zero();  // before the first step, world
+    Eigen::Vector3d other_v0 = Eigen::Vector3d::Zero();
+    double duration = 0;  // (s) of the steps so far
+    bool hit_this_step = false;
     double speed_change = 0;
   };
 
@@ -170,6 +181,8 @@ class FractureSystem {
                       const detail::RestFrame& frame, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
                       const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution, std::uint64_t group);
   int target_tets_for(double volume) const;
+  template <class Work>
+  std::shared_ptr<PrepareJob> post_job(Work&& work);
   Status attach(Breakable& b, Result<PreparedBody<double>>&& prepared);
   void collect_candidates(std::vector<Candidate>& out);
   void process(Candidate& c);
@@ -180,10 +193,12 @@ class FractureSystem {
   std::map<BodyId, Breakable> bodies_;
   std::map<BodyId, Material> materials_;
   std::set<BodyId> debris_;
-  std::map<BodyId, std::vector<Contact>> contact_scratch_;
+  std::map<BodyId, Candidate> pending_;  // impacts still going on
   long long prepared_tets_ = 0;
   double registered_volume_ = 0;  // (m^3) of all registered bodies, for the budget share
   std::uint64_t events_ = 0, groups_ = 0;
+  int last_parts_ = 1;    // convex parts of the last body created
+  double parts_ms_ = 0;   // time in convex_parts since the last reset (ms)
   std::vector<std::string> pending_budgets_, pending_errors_;
   StepReport report_;
   std::unique_ptr<detail::WorkerThread> worker_;  // last: joined first
@@ -215,8 +230,11 @@ inline BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const st
     return points;
   };
   if (mesh) {
+    const auto t0 = std::chrono::steady_clock::now();
     const ConvexParts<double> parts = convex_parts(*mesh, settings_.parts);
+    parts_ms_ += detail::elapsed_ms(t0);
     for (const auto& p : parts.points) d.parts.push_back(to_body(p));
+    last_parts_ = static_cast<int>(parts.points.size());
   } else if (hull_points) {
     d.parts.push_back(to_body(*hull_points));
   }
@@ -240,12 +258,11 @@ inline Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
   if (!desc.position.allFinite() || !desc.orientation.coeffs().allFinite() || !desc.linear_velocity.allFinite() ||
       !desc.angular_velocity.allFinite())
     return Error{ErrorCode::NonFiniteValue, "add_body: the pose or velocity contains NaN or Inf"};
+  if (std::abs(desc.orientation.norm() - 1) > 1e-6) return Error{ErrorCode::InvalidArgument, "add_body: orientation must be a unit quaternion"};
   const bool from_surface = desc.mesh.num_tets() == 0;
   if (from_surface && desc.surface.num_faces() == 0) return Error{ErrorCode::InvalidArgument, "add_body: give a tet mesh or a closed surface"};
   if (from_surface && !settings_.mesher)
     return Error{ErrorCode::InvalidArgument, "add_body: a surface needs FractureSystemSettings::mesher (see fracture/mesh/tetrahedralize.hpp)"};
-  if (!desc.orientation.coeffs().allFinite() || std::abs(desc.orientation.norm() - 1) > 1e-6)
-    return Error{ErrorCode::InvalidArgument, "add_body: orientation must be a unit quaternion"};
 
   Breakable b;
   b.material = desc.material;
@@ -253,95 +270,84 @@ inline Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
   b.friction = desc.friction;
   b.restitution = desc.restitution;
   const Eigen::Matrix3d rest_to_world = desc.orientation.toRotationMatrix();
-  auto shared_job = [&](auto&& work) {
-    auto job = std::make_shared<PrepareJob>();
-    worker_->post([job, work = std::move(work)]() mutable {
-      job->result = work();
-      job->done = true;
-    });
-    return job;
+  auto create = [&](const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull, const MassProperties<double>& mass) {
+    b.frame = detail::RestFrame::from(mass);
+    return create_rigid(mesh, hull, mass, b.frame, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity,
+                        desc.angular_velocity, desc.friction, desc.restitution, 0);
   };
+  const PrepareSettings prepare = settings_.prepare;
+  const Material material = desc.material;
 
-  // Mass properties of the rigid body: exact from the tets, or from the surface when the tets
-  // come later (the tets are then moved and their density scaled to agree, see attach()).
-  MassProperties<double> mass;
   TetMesh<double> mesh;
-  const bool worker_meshes = from_surface && worker_;
-  if (from_surface && !worker_meshes) {
+  if (from_surface) {
     Result<TriMesh<double>> closed = prepare_closed_surface(desc.surface, "add_body surface");
     if (!closed) return closed.error();
-    const double volume = surface_mass_properties(closed.value(), 1.0).volume;
-    registered_volume_ += volume;
-    const int target = desc.target_tets > 0 ? desc.target_tets : target_tets_for(volume);
-    if (target < settings_.min_tets_per_body)
-      return Error{ErrorCode::BudgetExceeded, "add_body: the scene's tet budget leaves this body " + std::to_string(target) + " tets"};
+    const MassProperties<double> mass = surface_mass_properties(closed.value(), desc.material.density);
+    if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::FlatSurface, "add_body: the surface encloses no volume"};
+    registered_volume_ += mass.volume;
+    const int target = desc.target_tets > 0 ? desc.target_tets : target_tets_for(mass.volume);
+    if (target < settings_.min_tets_per_body || worker_) {
+      // The rigid body exists before its tets: the hull of the surface, the surface's exact mass.
+      std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed->num_vertices()));
+      for (int i = 0; i < closed->num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed->vertices.row(i).transpose();
+      const BodyId body = create(nullptr, &hull, mass);
+      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body"};
+      if (target < settings_.min_tets_per_body) {
+        pending_budgets_.push_back("tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
+                                   std::to_string(settings_.min_tets_per_body) + ")");
+        return body;
+      }
+      const Mesher mesher = settings_.mesher;
+      b.job = post_job([surface = std::move(closed.value()), mesher, prepare, material, mass, target]() -> Result<PreparedBody<double>> {
+        Result<TetMesh<double>> meshed = mesher(surface, target);
+        if (!meshed) return meshed.error();
+        // Agree with the rigid body: the same centre of mass and mass (the mesher's volume error
+        // is a percent or two), so the pieces conserve the body's momentum exactly.
+        TetMesh<double> m = std::move(meshed.value());
+        const MassProperties<double> tets = mass_properties(m, material.density);
+        m.nodes.rowwise() += (mass.center - tets.center).transpose();
+        Material scaled = material;
+        scaled.density *= mass.mass / tets.mass;
+        return prepare_body(m, scaled, prepare);
+      });
+      bodies_[body] = std::move(b);
+      return body;
+    }
     Result<TetMesh<double>> meshed = settings_.mesher(closed.value(), target);
     if (!meshed) return meshed.error();
     mesh = std::move(meshed.value());
-  } else if (!from_surface) {
+  } else {
     mesh = desc.mesh;
     if (mesh.update_topology() != 0) return Error{ErrorCode::NonManifold, "add_body: faces shared by more than two tets"};
     registered_volume_ += mass_properties(mesh, 1.0).volume;
   }
-  TriMesh<double> closed_surface;
-  if (worker_meshes) {
-    Result<TriMesh<double>> closed = prepare_closed_surface(desc.surface, "add_body surface");
-    if (!closed) return closed.error();
-    closed_surface = std::move(closed.value());
-    mass = surface_mass_properties(closed_surface, desc.material.density);
-    registered_volume_ += mass.volume;
-  } else {
-    mass = mass_properties(mesh, desc.material.density);
-  }
-  if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::FlatSurface, "add_body: the body encloses no volume"};
-  b.frame = detail::RestFrame::from(mass);
-  const Eigen::Vector3d world_center = desc.position + rest_to_world * mass.center;
 
-  BodyId body;
-  if (worker_meshes) {
-    std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed_surface.num_vertices()));
-    for (int i = 0; i < closed_surface.num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed_surface.vertices.row(i).transpose();
-    body = create_rigid(nullptr, &hull, mass, b.frame, rest_to_world, world_center, desc.linear_velocity, desc.angular_velocity,
-                        desc.friction, desc.restitution, 0);
-  } else {
-    body = create_rigid(&mesh, nullptr, mass, b.frame, rest_to_world, world_center, desc.linear_velocity, desc.angular_velocity,
-                        desc.friction, desc.restitution, 0);
-  }
+  const MassProperties<double> mass = mass_properties(mesh, desc.material.density);
+  if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::DegenerateElement, "add_body: the mesh has no volume"};
+  const BodyId body = create(&mesh, nullptr, mass);
   if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body"};
-
-  const int target = desc.target_tets > 0 ? desc.target_tets : target_tets_for(mass.volume);
-  if (worker_meshes) {
-    if (target < settings_.min_tets_per_body) {
-      pending_budgets_.push_back("tet budget: body left unbreakable (its share would be " + std::to_string(target) + " tets)");
-      return body;  // a plain rigid body
-    }
-    const Mesher mesher = settings_.mesher;
-    const PrepareSettings prepare = settings_.prepare;
-    const Material material = desc.material;
-    b.job = shared_job([closed_surface, mesher, prepare, material, mass, target]() -> Result<PreparedBody<double>> {
-      Result<TetMesh<double>> meshed = mesher(closed_surface, target);
-      if (!meshed) return meshed.error();
-      // Agree with the rigid body: the same centre of mass and mass (the mesher's volume error is
-      // a percent or two), so the pieces conserve the body's momentum exactly.
-      TetMesh<double> m = std::move(meshed.value());
-      const MassProperties<double> tets = mass_properties(m, material.density);
-      m.nodes.rowwise() += (mass.center - tets.center).transpose();
-      Material scaled = material;
-      scaled.density *= mass.mass / tets.mass;
-      return prepare_body(m, scaled, prepare);
-    });
-  } else if (worker_) {
-    const PrepareSettings prepare = settings_.prepare;
-    const Material material = desc.material;
-    b.job = shared_job([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
-  } else {
-    if (Status s = attach(b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
+  if (worker_) {
+    b.job = post_job([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
+  } else if (Status s = attach(b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
+    if (s.error().code != ErrorCode::BudgetExceeded) {
       world_.destroy_body(body);
       return Error{s.error().code, "add_body: " + s.error().message};
     }
+    pending_budgets_.push_back(s.error().message);
+    return body;  // a plain rigid body
   }
   bodies_[body] = std::move(b);
   return body;
+}
+
+template <class Work>
+std::shared_ptr<FractureSystem::PrepareJob> FractureSystem::post_job(Work&& work) {
+  auto job = std::make_shared<PrepareJob>();
+  worker_->post([job, work = std::forward<Work>(work)]() mutable {
+    job->result = work();
+    job->done = true;
+  });
+  return job;
 }
 
 // Makes `b` breakable with its prepared body, within the scene's tet budget.
@@ -370,24 +376,30 @@ inline std::optional<Material> FractureSystem::material_of(BodyId id) const {
 }
 
 inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
+  using Vec3 = Eigen::Vector3d;
   const ContactEvents events = world_.contact_events();
   report_.contact_events = static_cast<int>(events.size);
-  std::map<BodyId, Candidate> by_body;
+  // This step's contacts per breakable body (world frame).
+  struct Hit {
+    std::vector<Contact> contacts;
+    Vec3 impulse = Vec3::Zero();
+    BodyId other;
+    double other_inverse_mass = 0, other_impulse = -1;
+  };
+  std::map<BodyId, Hit> hits;
   int last_step = 0;
-  auto add = [&](BodyId body, BodyId other, double other_inverse_mass, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
-                 const Eigen::Vector3d& impulse) {
-    Candidate& c = by_body[body];
-    c.body = body;
+  auto add = [&](BodyId body, BodyId other, double other_inverse_mass, const Vec3& point, const Vec3& normal, const Vec3& impulse) {
+    Hit& h = hits[body];
     Contact k;
     k.point = point;
     k.normal = normal;
     k.impulse = impulse;
-    c.contacts.push_back(k);
-    c.impulse += impulse;
-    if (impulse.norm() > c.other_impulse) {
-      c.other_impulse = impulse.norm();
-      c.other = other;
-      c.other_inverse_mass = other_inverse_mass;
+    h.contacts.push_back(k);
+    h.impulse += impulse;
+    if (impulse.norm() > h.other_impulse) {
+      h.other_impulse = impulse.norm();
+      h.other = other;
+      h.other_inverse_mass = other_inverse_mass;
     }
   };
   for (const ContactEvent& e : events) {
@@ -396,12 +408,63 @@ inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
     if (bodies_.count(e.a)) add(e.a, e.b, e.inverse_mass_b, e.point, e.normal, e.impulse);
     if (bodies_.count(e.b)) add(e.b, e.a, e.inverse_mass_a, e.point, -e.normal, -e.impulse);
   }
-  const double resting = settings_.resting_factor * world_.gravity().norm() * world_.step_size() * (last_step + 1);
-  for (auto& [id, c] : by_body) {
+  const double step = world_.step_size() * (last_step + 1);
+  const double resting = settings_.resting_factor * world_.gravity().norm() * step;
+
+  for (auto& [id, h] : hits) {
+    auto b = bodies_.find(id);
     const std::optional<BodyState> s = world_.body_state(id);
-    if (!s || !(s->mass > 0) || !std::isfinite(s->mass)) continue;
-    c.speed_change = c.impulse.norm() / s->mass;
-    if (c.speed_change >= std::max(settings_.min_speed_change, resting)) out.push_back(std::move(c));
+    if (b == bodies_.end() || !s || !(s->mass > 0) || !std::isfinite(s->mass)) continue;
+    if (h.impulse.norm() / s->mass < resting) continue;  // resting contact, not an impact
+    auto [it, fresh] = pending_.try_emplace(id);
+    Candidate& c = it->second;
+    const Eigen::Matrix3d Rb = s->orientation.toRotationMatrix();
+    const Eigen::Matrix3d R = b->second.frame.rest_to_world(*s);
+    if (fresh) {
+      // The velocities before this step's impulses.
+      const Eigen::Matrix3d Iw_inv = Rb * s->principal_inertia.cwiseInverse().asDiagonal() * Rb.transpose();
+      Vec3 L = Vec3::Zero();
+      for (const Contact& k : h.contacts) L += (k.point - s->position).cross(k.impulse);
+      c.body = id;
+      c.v0 = s->linear_velocity - h.impulse / s->mass;
+      c.w0 = s->angular_velocity - Iw_inv * L;
+      if (h.other_inverse_mass > 0) {  // the other body received -impulse
+        const std::optional<BodyState> o = h.other.valid() ? world_.body_state(h.other) : std::nullopt;
+        c.other_v0 = (o ? o->linear_velocity : Vec3::Zero()) + h.impulse * h.other_inverse_mass;
+      }
+    }
+    for (const Contact& k : h.contacts) {
+      Contact r;
+      r.point = b->second.frame.to_rest(k.point, *s);
+      r.normal = R.transpose() * k.normal;
+      r.impulse = R.transpose() * k.impulse;
+      c.contacts.push_back(r);
+      c.point_sum += k.point * k.impulse.norm();
+      c.weight += k.impulse.norm();
+    }
+    c.impulse += h.impulse;
+    if (h.other_impulse > c.other_impulse) {
+      c.other_impulse = h.other_impulse;
+      c.other = h.other;
+      c.other_inverse_mass = h.other_inverse_mass;
+    }
+    c.duration += step;
+    c.hit_this_step = true;
+  }
+  // An impact is over at the first step without a hit (or when it has lasted long enough).
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    Candidate& c = it->second;
+    if (c.hit_this_step && c.duration < settings_.max_impact_duration && bodies_.count(it->first)) {
+      c.hit_this_step = false;
+      ++it;
+      continue;
+    }
+    const std::optional<BodyState> s = world_.body_state(it->first);
+    if (s && bodies_.count(it->first) && s->mass > 0 && std::isfinite(s->mass)) {
+      c.speed_change = c.impulse.norm() / s->mass;
+      if (c.speed_change >= settings_.min_speed_change) out.push_back(std::move(c));
+    }
+    it = pending_.erase(it);
   }
   // The strongest impacts first; ties broken by id, so the order is reproducible.
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
@@ -495,27 +558,19 @@ inline void FractureSystem::process(Candidate& c) {
   }
   if (k.size() > keep) k.resize(keep);
 
-  // Velocities just before the step's impulses (world frame).
+  // The kinetic energy the collision removed (world frame), this body's and the other's.
   const Eigen::Matrix3d Rb = state->orientation.toRotationMatrix();
-  const Eigen::Matrix3d Iw_inv = Rb * state->principal_inertia.cwiseInverse().asDiagonal() * Rb.transpose();
-  Vec3 L = Vec3::Zero();
-  for (const Contact& x : k) L += (x.point - state->position).cross(x.impulse);
-  const Vec3 v0 = state->linear_velocity - c.impulse / state->mass;
-  const Vec3 w0 = state->angular_velocity - Iw_inv * L;
-  Vec3 other_v0 = Vec3::Zero();
-  double other_loss = 0;
-  if (c.other_inverse_mass > 0) {
-    // The other body received -impulse.
-    const std::optional<BodyState> o = c.other.valid() ? world_.body_state(c.other) : std::nullopt;
-    const Vec3 v_after = o ? o->linear_velocity : Vec3(-c.impulse * c.other_inverse_mass);
-    other_v0 = v_after + c.impulse * c.other_inverse_mass;
-    other_loss = 0.5 / c.other_inverse_mass * (other_v0.squaredNorm() - v_after.squaredNorm());
-  }
   auto ke = [&](const Vec3& v, const Vec3& w) {
     const Vec3 wb = Rb.transpose() * w;
     return 0.5 * state->mass * v.squaredNorm() + 0.5 * wb.dot(state->principal_inertia.cwiseProduct(wb));
   };
-  const double own_loss = ke(v0, w0) - ke(state->linear_velocity, state->angular_velocity);
+  const double own_loss = ke(c.v0, c.w0) - ke(state->linear_velocity, state->angular_velocity);
+  double other_loss = 0;
+  if (c.other_inverse_mass > 0) {
+    const std::optional<BodyState> o = c.other.valid() ? world_.body_state(c.other) : std::nullopt;
+    const Vec3 v_now = o ? o->linear_velocity : Vec3(c.other_v0 - c.impulse * c.other_inverse_mass);
+    other_loss = 0.5 / c.other_inverse_mass * (c.other_v0.squaredNorm() - v_now.squaredNorm());
+  }
   // The strain energy is shared by the two bodies as their compliances (1 - nu^2) / E (Hertz).
   const std::optional<Material> other_material = material_of(c.other);
   const double mine = (1 - b.material.poisson_ratio * b.material.poisson_ratio) / b.material.youngs_modulus;
@@ -525,19 +580,10 @@ inline void FractureSystem::process(Candidate& c) {
   // The impact in the body's rest frame.
   const Eigen::Matrix3d R = b.frame.rest_to_world(*state);
   ImpactInput in;
-  for (const Contact& x : k) {
-    Contact r;
-    r.point = b.frame.to_rest(x.point, *state);
-    r.normal = R.transpose() * x.normal;
-    r.impulse = R.transpose() * x.impulse;
-    in.contacts.push_back(r);
-    event.impact_point += x.point * x.impulse.norm();
-  }
-  double weight = 0;
-  for (const Contact& x : k) weight += x.impulse.norm();
-  if (weight > 0) event.impact_point /= weight;
-  in.body_velocity = R.transpose() * (v0 - other_v0);
-  in.body_angular_velocity = R.transpose() * w0;
+  in.contacts = k;
+  if (c.weight > 0) event.impact_point = c.point_sum / c.weight;
+  in.body_velocity = R.transpose() * (c.v0 - c.other_v0);
+  in.body_angular_velocity = R.transpose() * c.w0;
   in.other_mass = c.other_inverse_mass > 0 ? 1 / c.other_inverse_mass : std::numeric_limits<double>::infinity();
   in.other_material = other_material;
 
@@ -639,6 +685,7 @@ inline void FractureSystem::process(Candidate& c) {
   debris_.erase(c.body);
   world_.destroy_body(c.body);
   const std::uint64_t group = ++groups_;
+  parts_ms_ = 0;
   for (size_t i = 0; i < r.pieces.size(); ++i) {
     Piece<double>& piece = r.pieces[i];
     detail::RestFrame frame;
@@ -653,6 +700,7 @@ inline void FractureSystem::process(Candidate& c) {
       continue;
     }
     debris_.insert(id);
+    event.collision_parts += last_parts_;
     PieceBody pb;
     pb.id = id;
     pb.body_from_rest = frame.body_from_rest();
@@ -672,6 +720,7 @@ inline void FractureSystem::process(Candidate& c) {
     event.pieces.push_back(pb);
   }
   event.ms.world = detail::lap_ms(tp);
+  event.ms.parts = parts_ms_;
   event.ms.total = detail::elapsed_ms(t0);
   event.result = std::make_shared<const FractureResult<double>>(std::move(r));
   report_.events.push_back(std::move(event));

@@ -1,0 +1,161 @@
+#include "drop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "engine_scene.hpp"
+#include "fracture/mesh/tetrahedralize.hpp"
+#include "fracture/world/fracture_system.hpp"
+
+namespace drop {
+namespace {
+
+using fracture::BodyId;
+using fracture::BodyState;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Kinetic and potential energy (J) of a set of bodies; z up, |g| = g.
+struct Energy {
+  double kinetic = 0, potential = 0;
+};
+Energy energy_of(const fracture::World& world, const std::set<BodyId>& ids, double g) {
+  Energy e;
+  for (BodyId id : ids)
+    if (auto s = world.body_state(id)) {
+      e.kinetic += fracture::kinetic_energy(*s);
+      e.potential += s->mass * g * s->position.z();
+    }
+  return e;
+}
+
+}  // namespace
+
+DropResult run_drop(const DropConfig& c) {
+  DropResult r;
+  std::unique_ptr<EngineScene> scene = make_scene(c.engine, 0.5, 0.0);
+  if (!scene) {
+    r.error = "engine '" + c.engine + "' is not built into this executable";
+    return r;
+  }
+  fracture::World& world = scene->world();
+  const double g = world.gravity().norm();
+
+  // The body, scaled to `size`, its lowest point at `height`.
+  fracture::TriMesh<double> surface = c.surface;
+  const Eigen::RowVector3d lo = surface.vertices.colwise().minCoeff(), hi = surface.vertices.colwise().maxCoeff();
+  const double extent = (hi - lo).maxCoeff();
+  if (!(extent > 0)) {
+    r.error = "the mesh is flat or empty";
+    return r;
+  }
+  surface.vertices = (surface.vertices.rowwise() - 0.5 * (lo + hi)) * (c.size / extent);
+
+  fracture::FractureSystemSettings settings;
+  settings.max_pieces_per_event = c.max_pieces;
+  settings.max_tets_per_body = std::max(c.tets, settings.max_tets_per_body);
+  settings.mesher = [](const fracture::TriMesh<double>& s, int target) {
+    fracture::TetrahedralizeSettings t;
+    t.target_tets = target;
+    t.measure = false;
+    return fracture::tetrahedralize(s, t);
+  };
+  if (c.tune) c.tune(settings);
+  fracture::FractureSystem system(world, settings);
+  fracture::BreakableDesc desc;
+  desc.surface = surface;
+  desc.material = c.material;
+  desc.fracture.toughness = c.toughness;
+  desc.fracture.seed = c.seed;
+  desc.fracture.max_points = c.max_pieces;
+  desc.target_tets = c.tets;
+  desc.orientation = c.orientation.normalized();
+  const Eigen::VectorXd z = (surface.vertices * desc.orientation.toRotationMatrix().transpose()).col(2);
+  desc.position = Eigen::Vector3d(0, 0, c.height - z.minCoeff());
+  auto t0 = std::chrono::steady_clock::now();
+  fracture::Result<BodyId> body = system.add_body(desc);
+  r.prepare_ms = ms_since(t0);
+  if (!body) {
+    r.error = body.error().message;
+    return r;
+  }
+  r.tets = system.prepared_body(body.value()) ? system.prepared_body(body.value())->num_tets() : 0;
+  const double body_mass = world.body_state(body.value())->mass;
+  r.body_mass = body_mass;
+
+  std::set<BodyId> family{body.value()};  // the body, or the pieces it became
+  std::uint64_t hash = 1469598103934665603ULL;
+  Energy reference;
+  bool broken = false;
+  double step_ms = 0;
+  const int steps = static_cast<int>(std::ceil(c.seconds / c.dt - 1e-9));
+  for (int k = 0; k < steps; ++k) {
+    std::map<BodyId, BodyState> before;  // the states FractureSystem sees (after the step)
+    auto ts = std::chrono::steady_clock::now();
+    scene->step(c.dt);
+    step_ms += ms_since(ts);
+    for (BodyId id : family)
+      if (auto s = world.body_state(id)) before[id] = *s;
+    const fracture::StepReport& report = system.update();
+    for (const auto& b : report.budgets) r.budgets.push_back(b);
+    r.unbroken += static_cast<int>(report.unbroken.size());
+    for (const auto& u : report.unbroken)
+      if (r.first_unbroken_reason.empty()) r.first_unbroken_reason = u.reason + " (speed change " + std::to_string(u.speed_change) + " m/s)";
+    for (const fracture::FractureEvent& e : report.events) {
+      if (!family.count(e.parent)) continue;
+      family.erase(e.parent);
+      for (const auto& p : e.pieces) family.insert(p.id);
+      for (unsigned char byte : std::string(reinterpret_cast<const char*>(&e.hash), sizeof e.hash)) hash = (hash ^ byte) * 1099511628211ULL;
+      r.fracture_ms += e.ms.total;
+      r.ms_load += e.ms.load;
+      r.ms_solve += e.ms.solve;
+      r.ms_points += e.ms.points;
+      r.ms_split += e.ms.split;
+      r.ms_pieces += e.ms.pieces;
+      r.ms_velocity += e.ms.velocity;
+      r.ms_world += e.ms.world;
+      r.ms_parts += e.ms.parts;
+      r.collision_parts += e.collision_parts;
+      r.event_depths.push_back(e.depth);
+      if (r.events++ == 0) {
+        r.strain_energy = e.strain_energy;
+        r.fracture_energy = e.fracture_energy;
+        r.impact_speed_change = e.speed_change;
+        const BodyState& parent = before.at(e.parent);
+        double mass = 0;
+        Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+        for (const auto& p : e.pieces)
+          if (auto s = world.body_state(p.id)) {
+            mass += s->mass;
+            momentum += s->mass * s->linear_velocity;
+          }
+        const Eigen::Vector3d parent_momentum = parent.mass * parent.linear_velocity;
+        r.mass_rel_error = std::abs(mass - body_mass) / body_mass;
+        r.momentum_rel_error = (momentum - parent_momentum).norm() / std::max(parent_momentum.norm(), 1e-30);
+      }
+    }
+    if (!report.events.empty()) {
+      // Fracture legitimately adds E_S - E_F of kinetic energy: the reference restarts here.
+      reference = energy_of(world, family, g);
+      broken = true;
+    } else if (broken) {
+      const Energy now = energy_of(world, family, g);
+      const double allowed = reference.kinetic + (reference.potential - now.potential);
+      if (allowed > 0) r.max_energy_ratio = std::max(r.max_energy_ratio, now.kinetic / allowed);
+    }
+  }
+  r.fractured = r.events > 0;
+  r.pieces = static_cast<int>(family.size());
+  r.step_ms = steps > 0 ? step_ms / steps : 0;
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(r.fractured ? hash : 0));
+  r.hash = buffer;
+  return r;
+}
+
+}  // namespace drop

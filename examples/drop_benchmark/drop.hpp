@@ -1,0 +1,63 @@
+#pragma once
+// One headless drop: a breakable body falls onto a static ground in a real engine and
+// FractureSystem breaks it; what happened, measured.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fracture/fem/material.hpp"
+#include "fracture/mesh/tri_mesh.hpp"
+#include "fracture/world/fracture_system.hpp"
+
+namespace drop {
+
+struct DropConfig {
+  std::string engine = "bullet";
+  std::string mesh_name = "spot (embedded)";  ///< for the report
+  fracture::TriMesh<double> surface;          ///< closed surface, any units; scaled to `size`
+  double size = 0.5;                          ///< largest extent of the body (m)
+  std::string material_name = "glass";
+  fracture::Material material;
+  double toughness = 0;        ///< Gc (J/m^2); 0: the material's
+  double height = 2;           ///< drop height of the body's lowest point (m)
+  double dt = 1.0 / 60;        ///< engine step (s)
+  std::uint64_t seed = 1;
+  double seconds = 2;          ///< simulated time after the release (s)
+  int tets = 10000;            ///< target tets of the body
+  int max_pieces = 256;        ///< points (pieces) per event
+  /// The mesh's frame in the world (z up). Default: OBJ's y up turned to z up.
+  Eigen::Quaterniond orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitX()));
+  std::function<void(fracture::FractureSystemSettings&)> tune;  ///< adjusts the system's settings (budgets, ...)
+};
+
+struct DropResult {
+  int tets = 0;
+  bool fractured = false;
+  int events = 0;
+  int pieces = 0;                 ///< bodies at the end that came from the dropped one (1: unbroken)
+  double strain_energy = 0;       ///< of the first event, after the cap (J)
+  double fracture_energy = 0;     ///< of the first event (J)
+  double fracture_ms = 0;         ///< all fracture events (ms)
+  double ms_load = 0, ms_solve = 0, ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0, ms_world = 0, ms_parts = 0;  ///< summed per phase
+  double impact_speed_change = 0; ///< |J| / m of the first event (m/s)
+  double mass_rel_error = 0;      ///< pieces' mass against the body's, first event
+  double momentum_rel_error = 0;  ///< pieces' momentum right after insertion against the parent's, first event
+  double max_energy_ratio = 0;    ///< see README: kinetic energy against what fracture gave plus potential energy lost
+  int collision_parts = 0;        ///< convex hulls of all pieces created
+  double prepare_ms = 0;          ///< meshing and factorization of the body (ms)
+  double step_ms = 0;             ///< mean engine step (ms)
+  std::string hash = "0";         ///< of every event's pieces, in order
+  std::vector<int> event_depths;  ///< depth of each event (0: the dropped body, 1: one of its pieces, ...)
+  std::vector<std::string> budgets;  ///< every budget message the system reported
+  int unbroken = 0;               ///< impacts above the threshold that broke nothing
+  std::string first_unbroken_reason;  ///< why the first of them did not break
+  double body_mass = 0;           ///< (kg)
+  std::string error;              ///< non-empty: the drop could not run
+};
+
+DropResult run_drop(const DropConfig& config);
+
+}  // namespace drop

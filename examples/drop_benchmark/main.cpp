@@ -1,0 +1,91 @@
+// drop_benchmark: a headless drop of one breakable body onto a static ground in a real engine.
+// With no arguments it runs the embedded default scene (a 0.5 m glass spot from 2 m, Bullet,
+// 60 Hz). The last stdout line is one JSON object (see README).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "../common/json_line.hpp"
+#include "drop.hpp"
+#include "embedded_mesh.hpp"
+#include "engine_scene.hpp"
+#include "fracture/mesh/io_obj.hpp"
+
+namespace {
+
+using fracture::tools::JsonLine;
+constexpr int kOk = 0, kBadInput = 2;
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "drop_benchmark: %s\n", message.c_str());
+  std::printf("%s\n", JsonLine().add("error", message).str().c_str());
+  return kBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  drop::DropConfig c;
+  std::string mesh_file;
+  CLI::App app{"Drop a breakable body onto the ground in a real physics engine and break it"};
+  app.add_option("--engine", c.engine, "Physics engine: bullet or ode");
+  app.add_option("--mesh", mesh_file, "Closed surface (.obj) to drop instead of the embedded spot");
+  app.add_option("--size", c.size, "Largest extent of the body (m; the mesh is scaled to it)");
+  app.add_option("--material", c.material_name, "Material preset: glass, porcelain, concrete, marble, ice, pmma");
+  app.add_option("--Gc", c.toughness, "Fracture toughness (J/m^2) instead of the material's");
+  app.add_option("--height", c.height, "Height of the body's lowest point above the ground (m)");
+  app.add_option("--dt", c.dt, "Engine time step (s)");
+  app.add_option("--seed", c.seed, "Seed of the fracture points");
+  app.add_option("--seconds", c.seconds, "Simulated time (s)");
+  app.add_option("--tets", c.tets, "Target number of tets of the body");
+  app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(std::string("command line: ") + e.what());
+  }
+
+  fracture::Result<fracture::Material> material = fracture::material_by_name(c.material_name);
+  if (!material) return fail(material.error().message);
+  c.material = material.value();
+  if (c.toughness != 0 && !(c.toughness > 0 && std::isfinite(c.toughness))) return fail("--Gc must be a positive number of J/m^2");
+  if (!(c.height >= 0 && c.height < 1e4)) return fail("--height must be in [0, 1e4) m");
+  if (!(c.dt > 0 && c.dt <= 0.1)) return fail("--dt must be in (0, 0.1] s");
+  if (!(c.seconds > 0 && c.seconds <= 600)) return fail("--seconds must be in (0, 600]");
+  if (!(c.size > 1e-3 && c.size < 1e3)) return fail("--size must be in (1e-3, 1e3) m");
+  if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
+  if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
+  fracture::Result<fracture::TriMesh<double>> surface =
+      mesh_file.empty() ? fracture::parse_obj(drop::kEmbeddedSpotObj, "embedded spot.obj") : fracture::read_obj(mesh_file);
+  if (!surface) return fail(surface.error().message);
+  c.surface = std::move(surface.value());
+  if (!mesh_file.empty()) c.mesh_name = mesh_file;
+
+  const drop::DropResult r = drop::run_drop(c);
+  if (!r.error.empty()) return fail(r.error);
+  const double Gc = c.toughness > 0 ? c.toughness : c.material.toughness;
+  std::printf("drop: %s, %.3g m of %s (Gc %.3g J/m^2), %d tets, from %.3g m, %s at dt %.4g s, seed %llu\n", c.mesh_name.c_str(), c.size,
+              c.material_name.c_str(), Gc, r.tets, c.height, c.engine.c_str(), c.dt, static_cast<unsigned long long>(c.seed));
+  if (r.fractured)
+    std::printf("  broke into %d pieces in %d event(s); first impact: speed change %.3g m/s, strain energy %.4g J, crack energy %.4g J\n"
+                "  fracture %.2f ms (load %.2f, solve %.2f, points %.2f, split %.2f, pieces %.2f, velocity %.2f, world %.2f of which parts %.2f); "
+                "preparation %.1f ms; mean step %.3f ms\n"
+                "  mass error %.2e, momentum error %.2e, max energy ratio %.4f; %d convex parts\n",
+                r.pieces, r.events, r.impact_speed_change, r.strain_energy, r.fracture_energy, r.fracture_ms, r.ms_load, r.ms_solve,
+                r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_world, r.ms_parts, r.prepare_ms, r.step_ms, r.mass_rel_error,
+                r.momentum_rel_error, r.max_energy_ratio, r.collision_parts);
+  else
+    std::printf("  did not break%s%s (preparation %.1f ms, mean step %.3f ms)\n", r.unbroken ? ": " : "", r.first_unbroken_reason.c_str(),
+                r.prepare_ms, r.step_ms);
+
+  JsonLine json;
+  json.add("engine", c.engine).add("mesh", c.mesh_name).add("tets", r.tets).add("material", c.material_name).add("Gc", Gc);
+  json.add("height", c.height).add("dt", c.dt).add("seed", static_cast<long long>(c.seed)).add("fractured", r.fractured);
+  json.add("events", r.events).add("pieces", r.pieces).add("strain_energy", r.strain_energy).add("fracture_energy", r.fracture_energy);
+  json.add("fracture_ms", r.fracture_ms).add("mass_rel_error", r.mass_rel_error).add("momentum_rel_error", r.momentum_rel_error);
+  json.add("max_energy_ratio", r.max_energy_ratio).add("hash", r.hash);
+  std::printf("%s\n", json.str().c_str());
+  return kOk;
+}

@@ -1,0 +1,179 @@
+// The conformance suite every engine adapter must pass: FractureSystem driving the real engine
+// (no mocks) through fracture::World. Each case runs for every engine built in.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <set>
+
+#include "drop.hpp"
+#include "embedded_mesh.hpp"
+#include "engine_scene.hpp"
+#include "fracture/mesh/io_obj.hpp"
+#include "fracture/mesh/tetrahedralize.hpp"
+
+namespace {
+
+// A 0.3 m glass spot of about 3000 tets: quick to mesh and prepare, breaks from 2 m.
+drop::DropConfig glass_drop(const std::string& engine, double height, std::uint64_t seed = 1) {
+  static const fracture::TriMesh<double> spot = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
+  drop::DropConfig c;
+  c.engine = engine;
+  c.surface = spot;
+  c.size = 0.3;
+  c.material = fracture::materials::glass();
+  c.height = height;
+  c.seed = seed;
+  c.tets = 3000;
+  c.max_pieces = 48;
+  c.seconds = 1.5;
+  return c;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+TEST_CASE("Conformance: a glass body dropped from 2 m breaks - from 2 cm it does not", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  const drop::DropResult high = drop::run_drop(glass_drop(engine, 2.0));
+  REQUIRE(high.error.empty());
+  CHECK(high.fractured);
+  CHECK(high.pieces >= 2);
+  const drop::DropResult low = drop::run_drop(glass_drop(engine, 0.02));
+  REQUIRE(low.error.empty());
+  CHECK_FALSE(low.fractured);
+  CHECK(low.pieces == 1);
+}
+
+TEST_CASE("Conformance: a body resting on the ground for 10 s never breaks", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  drop::DropConfig c = glass_drop(engine, 0.0);
+  c.seconds = 10;
+  const drop::DropResult r = drop::run_drop(c);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fractured);
+  CHECK(r.unbroken == 0);  // not even an impact was considered
+}
+
+TEST_CASE("Conformance: mass and momentum across the swap and no energy from the engine after it", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    drop::DropConfig c = glass_drop(engine, 2.0, seed);
+    c.seconds = 2.6;  // about 2 s after the impact at 0.64 s
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.error.empty());
+    INFO("seed " << seed << ": " << r.pieces << " pieces, mass error " << r.mass_rel_error << ", momentum error " << r.momentum_rel_error
+                 << ", max energy ratio " << r.max_energy_ratio);
+    REQUIRE(r.fractured);
+    CHECK(r.mass_rel_error < 1e-6);
+    CHECK(r.momentum_rel_error < 1e-6);
+    CHECK(r.max_energy_ratio <= 1.01);
+  }
+}
+
+TEST_CASE("Conformance: the piece count does not depend on the engine's time step", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto median_pieces = [&](double dt) {
+    std::vector<double> pieces;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      drop::DropConfig c = glass_drop(engine, 2.0, seed);
+      c.dt = dt;
+      c.seconds = 0.8;  // the first impact and its events
+      c.tune = [](fracture::FractureSystemSettings& s) { s.max_depth = 1; };  // the first fracture only
+      const drop::DropResult r = drop::run_drop(c);
+      REQUIRE(r.error.empty());
+      pieces.push_back(r.pieces);
+    }
+    return median(pieces);
+  };
+  const double coarse = median_pieces(1.0 / 60), fine = median_pieces(1.0 / 240);
+  INFO("median pieces at 60 Hz: " << coarse << ", at 240 Hz: " << fine);
+  CHECK(coarse > 1);
+  CHECK(std::abs(coarse - fine) <= 0.25 * std::max(coarse, fine));
+}
+
+TEST_CASE("Conformance: the same drop and seed give the same pieces - another seed other pieces", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  const drop::DropResult a = drop::run_drop(glass_drop(engine, 2.0, 7)), b = drop::run_drop(glass_drop(engine, 2.0, 7));
+  const drop::DropResult other = drop::run_drop(glass_drop(engine, 2.0, 8));
+  REQUIRE(a.fractured);
+  CHECK(a.hash == b.hash);
+  CHECK(a.pieces == b.pieces);
+  CHECK(a.hash != other.hash);
+}
+
+TEST_CASE("Conformance: a large piece breaks again when it hits hard", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  int deeper = 0;
+  for (std::uint64_t seed = 1; seed <= 6 && deeper == 0; ++seed) {
+    drop::DropConfig c = glass_drop(engine, 6.0, seed);
+    c.seconds = 2.5;
+    c.max_pieces = 8;  // few, large pieces
+    c.tune = [](fracture::FractureSystemSettings& s) {
+      s.max_depth = 3;
+      s.min_breakable_size = 0.05;
+    };
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.error.empty());
+    deeper += static_cast<int>(std::count_if(r.event_depths.begin(), r.event_depths.end(), [](int d) { return d > 0; }));
+  }
+  CHECK(deeper > 0);
+}
+
+TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto mentions = [](const drop::DropResult& r, const std::string& what) {
+    return std::any_of(r.budgets.begin(), r.budgets.end(), [&](const std::string& b) { return b.find(what) != std::string::npos; });
+  };
+  SECTION("pieces per event") {
+    drop::DropConfig c = glass_drop(engine, 4.0);
+    c.tune = [](fracture::FractureSystemSettings& s) {
+      s.max_pieces_per_event = 4;
+      s.max_depth = 1;
+    };
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.fractured);
+    CHECK(r.pieces <= 4);
+    CHECK(mentions(r, "pieces per event"));
+  }
+  SECTION("live debris") {
+    drop::DropConfig c = glass_drop(engine, 6.0);
+    c.tune = [](fracture::FractureSystemSettings& s) {
+      s.max_debris = 10;
+      s.min_breakable_size = 0.02;
+      s.max_depth = 4;
+    };
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.fractured);
+    CHECK(r.pieces <= 10);
+    CHECK(mentions(r, "debris"));
+  }
+  SECTION("recursion depth") {
+    drop::DropConfig c = glass_drop(engine, 6.0);
+    c.tune = [](fracture::FractureSystemSettings& s) {
+      s.max_depth = 1;
+      s.min_breakable_size = 0.0;
+    };
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.fractured);
+    CHECK(r.events == 1);
+  }
+  SECTION("scene tet budget") {
+    drop::DropConfig c = glass_drop(engine, 2.0);
+    c.tune = [](fracture::FractureSystemSettings& s) { s.tet_budget = 500; };
+    const drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.error.empty());
+    CHECK_FALSE(r.fractured);
+    CHECK(mentions(r, "tet budget"));
+  }
+}
