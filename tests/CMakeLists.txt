@@ -79,12 +79,13 @@ endif()
 
 # Install test: install this build into a scratch prefix, then configure, build and run a
 # consumer that uses find_package(fracture CONFIG REQUIRED ...), so packaging cannot rot.
+string(REPLACE ";" "," _install_components "${FRACTURE_COMPONENTS}")  # one argument
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DFRACTURE_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
-    -DCOMPONENTS=${FRACTURE_COMPONENTS}
+    -DCOMPONENTS=${_install_components}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)

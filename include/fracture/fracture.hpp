@@ -44,3 +44,7 @@
 #include "fracture/pieces/principal_frame.hpp"
 #include "fracture/velocity/tau_velocities.hpp"
 #include "fracture/fracture_body.hpp"
+#include "fracture/pieces/convex_parts.hpp"
+#include "fracture/world/world.hpp"
+#include "fracture/world/fracture_report.hpp"
+#include "fracture/world/fracture_system.hpp"

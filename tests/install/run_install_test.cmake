@@ -8,7 +8,7 @@ function(run)
   endif()
 endfunction()
 run(${CMAKE_COMMAND} --install "${FRACTURE_BUILD_DIR}" --prefix "${WORK_DIR}/prefix")
-string(REPLACE ";" "\\;" components "${COMPONENTS}")
+string(REPLACE "," "\\;" components "${COMPONENTS}")
 run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
     "-DFRACTURE_COMPONENTS=${components}" -DCMAKE_BUILD_TYPE=${BUILD_TYPE})
