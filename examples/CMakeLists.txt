@@ -58,3 +58,10 @@ if(TARGET fracture::openvdb AND (TARGET fracture::bullet OR TARGET fracture::ode
     install(TARGETS drop_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endif()
+
+# hello_bullet: the shortest honest program that makes a Bullet world breakable (README).
+if(TARGET fracture::openvdb AND TARGET fracture::bullet)
+  add_executable(hello_bullet hello_bullet/main.cpp)
+  target_link_libraries(hello_bullet PRIVATE fracture::bullet fracture::openvdb)
+  target_compile_definitions(hello_bullet PRIVATE FRACTURE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()
