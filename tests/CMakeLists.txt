@@ -160,3 +160,20 @@ endif()
 if(TARGET drop_scene)
   add_subdirectory(world)
 endif()
+
+# drop_benchmark: the main job. The reference drop's hash is pinned: the same inputs and seed
+# must give the same pieces (update the pin only for an intended change of the pieces).
+if(TARGET drop_benchmark)
+  function(drop_test name rc regex)
+    add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
+      -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
+  endfunction()
+  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"b9e3313595e91cf1\"")
+  drop_test(gentle_drop 0 "\"fractured\": false.*\"pieces\": 1," --height 0.02 --seconds 1 --tets 2000)
+  drop_test(unknown_material 2 "\"error\": \"unknown material 'cheese'" --material cheese)
+  drop_test(open_mesh 2 "\"error\": \".*stanford-bunny.obj.* is open" --mesh ${FRACTURE_TEST_DATA_DIR}/stanford-bunny.obj)
+  drop_test(missing_mesh 2 "\"error\": \".*no-such.obj" --mesh ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj)
+  drop_test(bad_dt 2 "\"error\": \"--dt" --dt 0)
+  drop_test(bad_engine 2 "\"error\": \"engine 'havok'" --engine havok)
+  drop_test(bad_option 2 "\"error\": \"command line" --height tall)
+endif()

@@ -69,6 +69,7 @@ DropResult run_drop(const DropConfig& c) {
   fracture::FractureSystem system(world, settings);
   fracture::BreakableDesc desc;
   desc.surface = surface;
+  desc.name = c.mesh_name;
   desc.material = c.material;
   desc.fracture.toughness = c.toughness;
   desc.fracture.seed = c.seed;

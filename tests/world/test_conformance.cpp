@@ -177,3 +177,75 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     CHECK(mentions(r, "tet budget"));
   }
 }
+
+namespace {
+
+// A 0.3 m glass spot as a tet mesh (meshed once), z up.
+const fracture::TetMesh<double>& small_spot() {
+  static const fracture::TetMesh<double> mesh = [] {
+    fracture::TriMesh<double> s = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
+    const Eigen::RowVector3d lo = s.vertices.colwise().minCoeff(), hi = s.vertices.colwise().maxCoeff();
+    s.vertices = (s.vertices.rowwise() - 0.5 * (lo + hi)) * (0.3 / (hi - lo).maxCoeff());
+    fracture::TetrahedralizeSettings t;
+    t.target_tets = 2500;
+    t.measure = false;
+    return fracture::tetrahedralize(s, t).value();
+  }();
+  return mesh;
+}
+
+fracture::BreakableDesc glass_body(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity) {
+  fracture::BreakableDesc d;
+  d.mesh = small_spot();
+  d.material = fracture::materials::glass();
+  d.position = position;
+  d.linear_velocity = velocity;
+  d.fracture.max_points = 32;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("Conformance: two breakable bodies hitting each other both break", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  fracture::FractureSystem system(scene->world());
+  const auto a = system.add_body(glass_body({-0.25, 0, 1.5}, {9, 0, 0}));
+  const auto b = system.add_body(glass_body({0.25, 0, 1.5}, {-9, 0, 0}));
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  std::set<fracture::BodyId> broken;
+  for (int k = 0; k < 20; ++k) {  // a third of a second: they meet before they fall far
+    scene->step(1.0 / 60);
+    for (const auto& e : system.update().events) broken.insert(e.parent);
+  }
+  CHECK(broken.count(a.value()) == 1);
+  CHECK(broken.count(b.value()) == 1);
+}
+
+TEST_CASE("Conformance: a body prepared on the worker thread is unbreakable until ready", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  fracture::FractureSystemSettings settings;
+  settings.prepare_on_worker = true;
+  fracture::FractureSystem system(scene->world(), settings);
+  const auto id = system.add_body(glass_body({0, 0, 2}, {0, 0, 0}));
+  REQUIRE(id.ok());
+  CHECK(system.is_breakable(id.value()));
+  CHECK_FALSE(system.is_prepared(id.value()));  // add_body returned before the factorization
+  REQUIRE(scene->world().body_state(id.value()).has_value());  // but the rigid body exists and falls
+  system.wait_until_prepared();
+  const fracture::StepReport& report = system.update();
+  REQUIRE(report.prepared.size() == 1);
+  CHECK(report.prepared[0] == id.value());
+  CHECK(system.is_prepared(id.value()));
+  CHECK(system.prepared_tets() == small_spot().num_tets());
+  bool broke = false;
+  for (int k = 0; k < 60 && !broke; ++k) {
+    scene->step(1.0 / 60);
+    broke = !system.update().events.empty();
+  }
+  CHECK(broke);
+}

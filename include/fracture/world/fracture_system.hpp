@@ -67,6 +67,7 @@ struct BreakableDesc {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< (rad/s)
   double friction = 0.5;     ///< (dimensionless)
   double restitution = 0.0;  ///< (dimensionless)
+  std::string name = "body"; ///< for error messages (e.g. the file the surface came from)
 };
 
 /// How the system decides and what it may spend. Every budget, when reached, is reported in
@@ -280,7 +281,7 @@ inline Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
 
   TetMesh<double> mesh;
   if (from_surface) {
-    Result<TriMesh<double>> closed = prepare_closed_surface(desc.surface, "add_body surface");
+    Result<TriMesh<double>> closed = prepare_closed_surface(desc.surface, desc.name);
     if (!closed) return closed.error();
     const MassProperties<double> mass = surface_mass_properties(closed.value(), desc.material.density);
     if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::FlatSurface, "add_body: the surface encloses no volume"};
