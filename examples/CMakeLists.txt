@@ -34,7 +34,7 @@ if(TARGET fracture::openvdb AND (TARGET fracture::bullet OR TARGET fracture::ode
   configure_file(drop_benchmark/embedded_mesh.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_mesh.cpp @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_drop_obj})
   add_library(drop_scene STATIC
-    drop_benchmark/drop.cpp drop_benchmark/engine_scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_mesh.cpp)
+    drop_benchmark/drop.cpp drop_benchmark/sweep.cpp drop_benchmark/engine_scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_mesh.cpp)
   target_include_directories(drop_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/drop_benchmark)
   target_link_libraries(drop_scene PUBLIC fracture::openvdb)
   if(TARGET fracture::cholmod)

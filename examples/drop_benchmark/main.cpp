@@ -1,6 +1,8 @@
 // drop_benchmark: a headless drop of one breakable body onto a static ground in a real engine.
 // With no arguments it runs the embedded default scene (a 0.5 m glass spot from 2 m, Bullet,
 // 60 Hz). The last stdout line is one JSON object (see README).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -10,6 +12,7 @@
 #include "embedded_mesh.hpp"
 #include "engine_scene.hpp"
 #include "fracture/mesh/io_obj.hpp"
+#include "sweep.hpp"
 
 namespace {
 
@@ -28,7 +31,7 @@ int main(int argc, char** argv) {
   drop::DropConfig c;
   std::string mesh_file;
   CLI::App app{"Drop a breakable body onto the ground in a real physics engine and break it"};
-  app.add_option("--engine", c.engine, "Physics engine: bullet or ode");
+  app.add_option("--engine", c.engine, "Physics engine: bullet, ode or both");
   app.add_option("--mesh", mesh_file, "Closed surface (.obj) to drop instead of the embedded spot");
   app.add_option("--size", c.size, "Largest extent of the body (m; the mesh is scaled to it)");
   app.add_option("--material", c.material_name, "Material preset: glass, porcelain, concrete, marble, ice, pmma");
@@ -39,6 +42,15 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", c.seconds, "Simulated time (s)");
   app.add_option("--tets", c.tets, "Target number of tets of the body");
   app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
+  drop::SweepSpec sweep;
+  std::string engine = c.engine, csv;
+  app.add_option("--sweep", sweep.parameter, "Sweep a parameter: height (linear) or toughness (log-spaced Gc)");
+  app.add_option("--from", sweep.from, "Sweep start (m or J/m^2)");
+  app.add_option("--to", sweep.to, "Sweep end (m or J/m^2)");
+  app.add_option("--steps", sweep.steps, "Sweep points, ends included");
+  app.add_option("--repeat", sweep.repeat, "Seeds per point (seed, seed + 1, ...)");
+  app.add_option("--jobs", sweep.jobs, "Drops run at once");
+  app.add_option("--csv", csv, "Write one row per drop to this CSV file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -57,12 +69,46 @@ int main(int argc, char** argv) {
   if (!(c.size > 1e-3 && c.size < 1e3)) return fail("--size must be in (1e-3, 1e3) m");
   if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
+  if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness")
+    return fail("--sweep must be height or toughness");
+  if (!sweep.parameter.empty() && (!(sweep.steps >= 1 && sweep.steps <= 1000) || !std::isfinite(sweep.from) || !std::isfinite(sweep.to)))
+    return fail("--sweep needs --from, --to and --steps in [1, 1000]");
+  if (sweep.parameter == "toughness" && !(sweep.from > 0 && sweep.to > 0)) return fail("--sweep toughness needs --from and --to > 0 J/m^2");
+  if (sweep.parameter == "height" && !(sweep.from >= 0 && sweep.to >= 0 && sweep.to < 1e4)) return fail("--sweep height needs --from and --to in [0, 1e4) m");
+  if (sweep.repeat < 1 || sweep.repeat > 10000) return fail("--repeat must be in [1, 10000]");
+  if (sweep.jobs < 1 || sweep.jobs > 256) return fail("--jobs must be in [1, 256]");
+  sweep.engines = c.engine == "both" ? std::vector<std::string>{"bullet", "ode"} : std::vector<std::string>{c.engine};
   fracture::Result<fracture::TriMesh<double>> surface =
       mesh_file.empty() ? fracture::parse_obj(drop::kEmbeddedSpotObj, "embedded spot.obj") : fracture::read_obj(mesh_file);
   if (!surface) return fail(surface.error().message);
   c.surface = std::move(surface.value());
   if (!mesh_file.empty()) c.mesh_name = mesh_file;
 
+  if (!sweep.parameter.empty() || sweep.repeat > 1 || sweep.engines.size() > 1 || !csv.empty()) {
+    const bool terminal = isatty(2);
+    auto progress = [&](int done, int total) {
+      if (terminal) {
+        const int width = 40, filled = width * done / total;
+        std::fprintf(stderr, "\r[%s%s] %d/%d drops", std::string(static_cast<size_t>(filled), '#').c_str(),
+                     std::string(static_cast<size_t>(width - filled), ' ').c_str(), done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      } else {
+        std::fprintf(stderr, "drop %d/%d done\n", done, total);
+      }
+    };
+    const std::vector<drop::DropRun> runs = drop::run_sweep(c, sweep, progress);
+    for (const drop::DropRun& run : runs)
+      if (!run.result.error.empty()) return fail(run.result.error);
+    if (!csv.empty() && !drop::write_csv(csv, runs)) return fail("cannot write '" + csv + "'");
+    std::printf("%s", drop::summary_table(sweep, runs).c_str());
+    int broke = 0;
+    for (const drop::DropRun& run : runs) broke += run.result.fractured ? 1 : 0;
+    JsonLine json;
+    json.add("drops", static_cast<int>(runs.size())).add("fractured", broke).add("sweep", sweep.parameter.empty() ? "none" : sweep.parameter);
+    if (!csv.empty()) json.add("csv", csv);
+    std::printf("%s\n", json.str().c_str());
+    return kOk;
+  }
   const drop::DropResult r = drop::run_drop(c);
   if (!r.error.empty()) return fail(r.error);
   const double Gc = c.toughness > 0 ? c.toughness : c.material.toughness;
