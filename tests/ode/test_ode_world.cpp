@@ -500,3 +500,54 @@ TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]"
     if (!e.b.valid()) from_static += e.impulse;
   CHECK(from_static.z() == Approx(25 * kG * kDt).epsilon(1e-3));
 }
+
+TEST_CASE("ode a rotated box cloud with points along its edges makes a valid hull", "[ode]") {
+  // Points on the hull's edges are collinear in double precision; the hull computer's rounded grid
+  // turns them into sliver faces, which the adapter removes (a tet mesh's straight crack edges do this).
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  const Vector3d h(0.1, 0.07, 0.05);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  const std::vector<Vector3d> corners = box_points(h);
+  std::vector<Vector3d> cloud = corners;
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b)
+      if (__builtin_popcount(unsigned(a ^ b)) == 1)  // an edge of the box
+        for (int k = 0; k < 5; ++k) cloud.push_back(corners[a] + u(rng) * (corners[b] - corners[a]));
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Vector3d(0.3, -0.5, 0.8).normalized()));
+  for (auto& x : cloud) x = q * x;
+  RigidBodyDesc d;
+  d.parts = {cloud};
+  d.mass = 1;
+  d.principal_inertia = Vector3d::Constant(2.0 / 9 * h.squaredNorm());
+  d.orientation = q.conjugate();  // the box is axis-aligned in the world
+  d.position = {0, 0, h.z()};
+  const BodyId id = w->create_body(d);
+  REQUIRE(id.valid());
+  for (int i = 0; i < 480; ++i) w->step(kDt);
+  w->clear_contact_events();
+  w->step(kDt);
+  CHECK(state(*w, id).position.z() == Approx(h.z()).margin(1e-3));
+  CHECK(angle_deg(state(*w, id).orientation, d.orientation) < 0.1);
+  CHECK(impulse_on(*w, id).z() == Approx(kG * kDt).epsilon(1e-3));
+}
+
+TEST_CASE("ode pieces of a re-fracture in their parent's group ignore the siblings they overlap", "[ode]") {
+  auto w = OdeWorld::make_default(Vector3d::Zero());
+  const Vector3d h(0.1, 0.1, 0.1);
+  RigidBodyDesc d = box_desc(h, 1, {0, 0, 0});
+  d.sibling_group = 9;
+  const BodyId first = w->create_body(d);
+  d.position = {0.15, 0, 0};
+  const BodyId parent = w->create_body(d);
+  for (int i = 0; i < 10; ++i) w->step(kDt);
+  w->destroy_body(parent);  // it breaks again: its pieces overlap `first` as it did
+  const Vector3d q(0.05, 0.1, 0.1);
+  RigidBodyDesc p1 = box_desc(q, 0.5, {0.1, 0, 0}), p2 = box_desc(q, 0.5, {0.2, 0, 0});
+  p1.sibling_group = p2.sibling_group = 9;
+  const BodyId a = w->create_body(p1), b = w->create_body(p2);
+  for (int i = 0; i < 60; ++i) w->step(kDt);
+  CHECK(w->contact_events().size == 0);
+  for (BodyId id : {first, a, b}) CHECK(state(*w, id).linear_velocity.norm() == 0);
+}

@@ -39,7 +39,8 @@ struct ConvexPolyhedron {
 /// that mean in the cloud's frame (the geom's offset). A hull with more than max_vertices
 /// vertices is replaced by the hull of its furthest vertices along max_vertices directions spread
 /// over the sphere (it lies inside the exact hull; contact generation costs grow with the product
-/// of the two hulls' edge counts). nullopt for fewer than 4 points, non-finite points, or a flat
+/// of the two hulls' edge counts). Points that only make sliver faces (collinear along a hull
+/// edge, or coincident) are dropped. nullopt for fewer than 4 points, non-finite points, or a flat
 /// or degenerate hull.
 std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre,
                                                  unsigned max_vertices);

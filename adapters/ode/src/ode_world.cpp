@@ -431,7 +431,12 @@ void OdeWorld::collide_space(dSpaceID space) {
 void OdeWorld::step(double dt) {
   if (!(std::isfinite(dt) && dt > 0)) return;
   collide_space(space_);
-  dWorldStep(world_, dt);
+  if (quick_step_iterations_ > 0) {
+    dWorldSetQuickStepNumIterations(world_, quick_step_iterations_);
+    dWorldQuickStep(world_, dt);
+  } else {
+    dWorldStep(world_, dt);
+  }
   after_step(dt);
   if (!owns_group_) dJointGroupEmpty(group_);  // after_step empties the adapter's own group
 }

@@ -33,7 +33,9 @@
 // in the first step after the later of the two was created are "blocked": collide() skips them
 // and marks them seen; after_step releases blocked pairs not seen in that step (their AABBs came
 // apart), and from then on they collide normally. Siblings that first meet later are never
-// blocked. One hash-map look-up per sibling pair and step.
+// blocked. One hash-map look-up per sibling pair and step. The pieces of a piece that breaks
+// again should get the group of their parent: they then also ignore the parent's siblings they
+// overlap at creation (with a new group they would be pushed out of them).
 //
 // ODE's own reference-counted dInitODE2 / dCloseODE are called once per process by the adapter:
 // the first OdeWorld initialises ODE (and allocates the calling thread's collision data), the last
@@ -75,12 +77,13 @@ class OdeWorld final : public World {
   static constexpr double kSlipVelocity = 1e-6;       ///< (m/s) above this the friction axis follows the slip
   static constexpr double kDefaultStepSize = 1.0 / 60;  ///< (s) step_size() before the first step
 
-  /// make_default's world: ERP 0.2 (a fifth of the penetration corrected per step), CFM 1e-7
-  /// (nearly rigid; keeps the Dantzig LCP of redundant resting contacts well posed), contact
-  /// correcting velocity capped at 1 m/s (penetration recovery must not launch bodies), surface
-  /// layer 0 (a resting body sits at its geometric height).
+  /// make_default's world: ERP 0.2 (a fifth of the penetration corrected per step), CFM 1e-5
+  /// (keeps the LCP of redundant resting contacts well posed; a stack of six 1 kg boxes sinks
+  /// 0.01 mm and its impulses stay exact), contact correcting velocity capped at 1 m/s
+  /// (penetration recovery must not launch bodies), surface layer 0 (a resting body sits at its
+  /// geometric height).
   static constexpr double kDefaultErp = 0.2;
-  static constexpr double kDefaultCfm = 1e-7;
+  static constexpr double kDefaultCfm = 1e-5;
   static constexpr double kDefaultMaxCorrectingVelocity = 1.0;  ///< (m/s)
 
   /// Wraps the user's world and space; the user keeps owning them and must destroy them after
@@ -121,11 +124,15 @@ class OdeWorld final : public World {
   /// are destroyed: records the events of the step, releases separated siblings, empties the
   /// adapter's own contact group.
   void after_step(double dt);
-  /// dSpaceCollide (nested spaces too) with collide() as the near callback, dWorldStep (the
-  /// Dantzig LCP solver: exact contact forces, so a resting body reports m·g·dt; QuickStep's
-  /// iterative solution is approximate and iteration-dependent), after_step(dt), then empties the
-  /// contact group.
+  /// dSpaceCollide (nested spaces too) with collide() as the near callback, the solver (below),
+  /// after_step(dt), then empties the contact group.
   void step(double dt);
+  /// The solver step() uses. 0 (the default): dWorldStep, ODE's Dantzig LCP, whose contact forces
+  /// are exact (a resting body reports m·g·dt to rounding) but whose cost grows with the cube of
+  /// an island's constraint rows: a pile of hundreds of pieces takes seconds per step.
+  /// iterations > 0: dWorldQuickStep (projected Gauss-Seidel) with that many iterations, linear
+  /// in the rows, with impulses accurate to the iterations' convergence.
+  void set_quick_step(int iterations) { quick_step_iterations_ = iterations > 0 ? iterations : 0; }
 
   /// Tracks a body the user made (its geoms must already be attached); the user keeps owning
   /// it. friction (Coulomb coefficient) and restitution as in RigidBodyDesc. Invalid id for a
@@ -190,6 +197,7 @@ class OdeWorld final : public World {
   bool owns_world_ = false;  // world_ and space_
   bool owns_group_ = false;
   double step_size_ = kDefaultStepSize;
+  int quick_step_iterations_ = 0;  // 0: dWorldStep
   std::uint64_t step_count_ = 0;   // after_step calls so far
   int steps_since_clear_ = 0;
 
