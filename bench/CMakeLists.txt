@@ -34,3 +34,13 @@ if(TARGET fracture::openvdb AND FRACTURE_VORO_INCLUDE_DIR AND FRACTURE_VORO_LIBR
 elseif(FRACTURE_REQUIRE_ALL_BACKENDS)
   message(FATAL_ERROR "bench_fracture needs voro++ (voro++-dev)")
 endif()
+
+# bench_rain: a rain of breakable bodies on the real engines (drop_scene: Bullet and/or ODE).
+if(TARGET drop_scene)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_executable(bench_rain bench_rain.cpp)
+  target_link_libraries(bench_rain PRIVATE drop_scene CLI11::CLI11)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(bench_rain PRIVATE -Wall -Wextra)
+  endif()
+endif()
