@@ -159,6 +159,7 @@ class FractureSystem {
     detail::RestFrame frame;
     int depth = 0;
     double friction = 0.5, restitution = 0;  // passed on to the pieces
+    std::uint64_t group = 0;                 // sibling group of a piece (0: a registered body)
     long long tets = 0;  // counted in prepared_tets_ once prepared
   };
   // An impact: the contacts of the consecutive steps in which a body was hit harder than resting
@@ -529,6 +530,13 @@ inline void FractureSystem::process(Candidate& c) {
   FractureEvent event;
   const auto t0 = std::chrono::steady_clock::now();
   auto tp = t0;
+  // No room for two more pieces: nothing to compute.
+  const int room = settings_.max_debris - static_cast<int>(debris_.size()) + (b.depth > 0 ? 1 : 0);
+  if (std::min(room, settings_.max_pieces_per_event) < 2) {
+    report_.unbroken.push_back({c.body, c.speed_change, 0, "debris budget reached"});
+    report_.budgets.push_back("debris: " + std::to_string(settings_.max_debris) + " live pieces; an impact was not evaluated");
+    return;
+  }
   if (!b.prepared) {
     if (b.job) {
       report_.unbroken.push_back({c.body, c.speed_change, 0, "still being prepared"});
@@ -627,7 +635,6 @@ inline void FractureSystem::process(Candidate& c) {
   // proportionally fewer points.
   FractureSettings fs = b.fracture;
   event.seed = fs.seed = detail::mix_seed(b.fracture.seed, events_);
-  const int room = settings_.max_debris - static_cast<int>(debris_.size()) + (b.depth > 0 ? 1 : 0);
   const int limit = std::min(settings_.max_pieces_per_event, room);
   if (limit < fs.max_points) {
     fs.max_points = limit;
@@ -685,7 +692,9 @@ inline void FractureSystem::process(Candidate& c) {
   prepared_tets_ -= parent.tets;
   debris_.erase(c.body);
   world_.destroy_body(c.body);
-  const std::uint64_t group = ++groups_;
+  // A piece that breaks again gives its pieces its own group: they then also ignore the siblings
+  // of their parent that they overlap at creation, instead of being pushed out of them.
+  const std::uint64_t group = parent.group != 0 ? parent.group : ++groups_;
   parts_ms_ = 0;
   for (size_t i = 0; i < r.pieces.size(); ++i) {
     Piece<double>& piece = r.pieces[i];
@@ -715,6 +724,7 @@ inline void FractureSystem::process(Candidate& c) {
       child.frame = frame;
       child.depth = parent.depth + 1;
       child.friction = parent.friction;
+      child.group = group;
       child.restitution = parent.restitution;
       bodies_[id] = std::move(child);
     }
