@@ -168,7 +168,8 @@ class FractureSystem {
     BodyId body, other;
     double other_inverse_mass = 0;
     double other_impulse = -1;      // |impulse| of the strongest contact with `other`
-    std::vector<Contact> contacts;  // rest frame of the body: impulse received, normal into it
+    std::vector<Contact> contacts;  // of the strongest step, rest frame of the body: impulse received, normal into it
+    double peak = 0;                // |impulse| of that step (N s)
     Eigen::Vector3d impulse = Eigen::Vector3d::Zero();       // total, world (N s)
     Eigen::Vector3d point_sum = Eigen::Vector3d::Zero();     // world points weighted by |impulse|
     double weight = 0;
@@ -435,12 +436,20 @@ inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
         c.other_v0 = (o ? o->linear_velocity : Vec3::Zero()) + h.impulse * h.other_inverse_mass;
       }
     }
+    // The load keeps the contacts of the strongest step (where the body struck; later steps may
+    // find it rolling onto other points), scaled to the whole impact's impulse at the end.
+    if (h.impulse.norm() > c.peak) {
+      c.peak = h.impulse.norm();
+      c.contacts.clear();
+      for (const Contact& k : h.contacts) {
+        Contact r;
+        r.point = b->second.frame.to_rest(k.point, *s);
+        r.normal = R.transpose() * k.normal;
+        r.impulse = R.transpose() * k.impulse;
+        c.contacts.push_back(r);
+      }
+    }
     for (const Contact& k : h.contacts) {
-      Contact r;
-      r.point = b->second.frame.to_rest(k.point, *s);
-      r.normal = R.transpose() * k.normal;
-      r.impulse = R.transpose() * k.impulse;
-      c.contacts.push_back(r);
       c.point_sum += k.point * k.impulse.norm();
       c.weight += k.impulse.norm();
     }
@@ -464,6 +473,8 @@ inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
     const std::optional<BodyState> s = world_.body_state(it->first);
     if (s && bodies_.count(it->first) && s->mass > 0 && std::isfinite(s->mass)) {
       c.speed_change = c.impulse.norm() / s->mass;
+      if (c.peak > 0)
+        for (Contact& k : c.contacts) k.impulse *= c.impulse.norm() / c.peak;
       if (c.speed_change >= settings_.min_speed_change) out.push_back(std::move(c));
     }
     it = pending_.erase(it);
