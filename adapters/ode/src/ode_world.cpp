@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
 
 #include "convex_contact.hpp"
@@ -435,10 +437,68 @@ void OdeWorld::step(double dt) {
     dWorldSetQuickStepNumIterations(world_, quick_step_iterations_);
     dWorldQuickStep(world_, dt);
   } else {
-    dWorldStep(world_, dt);
+    dantzig_step(dt);
   }
   after_step(dt);
   if (!owns_group_) dJointGroupEmpty(group_);  // after_step empties the adapter's own group
+}
+
+namespace {
+// Set by the message handler when dWorldStep's LCP reports a failure (step() runs on one thread).
+bool g_lcp_failed = false;
+dMessageFunction* g_previous_handler = nullptr;
+
+void lcp_message_handler(int errnum, const char* msg, va_list ap) {
+  if (errnum == d_ERR_LCP)
+    g_lcp_failed = true;  // handled by the fallback: no need to print it
+  else if (g_previous_handler)
+    g_previous_handler(errnum, msg, ap);
+  else
+    std::vfprintf(stderr, msg, ap);
+}
+}  // namespace
+
+void OdeWorld::snapshot_space(dSpaceID space) {
+  for (int i = 0, n = dSpaceGetNumGeoms(space); i < n; ++i) {
+    dGeomID g = dSpaceGetGeom(space, i);
+    if (dGeomIsSpace(g)) {
+      snapshot_space(dSpaceID(g));
+      continue;
+    }
+    dBodyID b = dGeomGetBody(g);
+    if (!b) continue;
+    Snapshot s;
+    s.body = b;
+    std::copy_n(dBodyGetPosition(b), 3, s.position);
+    std::copy_n(dBodyGetQuaternion(b), 4, s.quaternion);
+    std::copy_n(dBodyGetLinearVel(b), 3, s.linear);
+    std::copy_n(dBodyGetAngularVel(b), 3, s.angular);
+    std::copy_n(dBodyGetForce(b), 3, s.force);
+    std::copy_n(dBodyGetTorque(b), 3, s.torque);
+    snapshots_.push_back(s);
+  }
+}
+
+void OdeWorld::dantzig_step(double dt) {
+  snapshots_.clear();
+  snapshot_space(space_);  // a body with several geoms is saved more than once: harmless
+  g_lcp_failed = false;
+  g_previous_handler = dGetMessageHandler();
+  dSetMessageHandler(&lcp_message_handler);
+  dWorldStep(world_, dt);
+  dSetMessageHandler(g_previous_handler);
+  if (!g_lcp_failed) return;
+  ++lcp_fallbacks_;
+  for (const Snapshot& s : snapshots_) {
+    dBodySetPosition(s.body, s.position[0], s.position[1], s.position[2]);
+    dBodySetQuaternion(s.body, s.quaternion);
+    dBodySetLinearVel(s.body, s.linear[0], s.linear[1], s.linear[2]);
+    dBodySetAngularVel(s.body, s.angular[0], s.angular[1], s.angular[2]);
+    dBodySetForce(s.body, s.force[0], s.force[1], s.force[2]);
+    dBodySetTorque(s.body, s.torque[0], s.torque[1], s.torque[2]);
+  }
+  dWorldSetQuickStepNumIterations(world_, kFallbackIterations);
+  dWorldQuickStep(world_, dt);
 }
 
 }  // namespace fracture::ode

@@ -129,10 +129,19 @@ class OdeWorld final : public World {
   void step(double dt);
   /// The solver step() uses. 0 (the default): dWorldStep, ODE's Dantzig LCP, whose contact forces
   /// are exact (a resting body reports m·g·dt to rounding) but whose cost grows with the cube of
-  /// an island's constraint rows: a pile of hundreds of pieces takes seconds per step.
-  /// iterations > 0: dWorldQuickStep (projected Gauss-Seidel) with that many iterations, linear
-  /// in the rows, with impulses accurate to the iterations' convergence.
+  /// an island's constraint rows (a pile of a few hundred pieces: 0.2 to 0.7 s per step, measured).
+  /// Its pivoting can fail on the degenerate contact sets of debris ("LCP internal error") and
+  /// then returns forces that launch pieces at km/s (measured); step() catches that message, puts
+  /// every body with a geom in the space back to its state before the step and redoes the step
+  /// with dWorldQuickStep (kFallbackIterations), counted by lcp_fallbacks(). (A body with no geom
+  /// and no joint in such a world would be integrated twice.)
+  /// iterations > 0: always dWorldQuickStep (projected Gauss-Seidel) with that many iterations,
+  /// linear in the rows, with impulses accurate to the iterations' convergence (a resting stack
+  /// of three boxes: within 1e-3 of m·g·dt at 100 iterations, 50 % off at 40).
   void set_quick_step(int iterations) { quick_step_iterations_ = iterations > 0 ? iterations : 0; }
+  static constexpr int kFallbackIterations = 100;
+  /// How many dWorldStep steps were redone with QuickStep since construction.
+  int lcp_fallbacks() const { return lcp_fallbacks_; }
 
   /// Tracks a body the user made (its geoms must already be attached); the user keeps owning
   /// it. friction (Coulomb coefficient) and restitution as in RigidBodyDesc. Invalid id for a
@@ -189,6 +198,8 @@ class OdeWorld final : public World {
   int find_contacts(dGeomID o1, dGeomID o2);
   static void near_callback(void* self, dGeomID o1, dGeomID o2);
   void collide_space(dSpaceID space);
+  void snapshot_space(dSpaceID space);
+  void dantzig_step(double dt);
   void destroy_slot(std::uint32_t index);
 
   dWorldID world_ = nullptr;
@@ -198,6 +209,12 @@ class OdeWorld final : public World {
   bool owns_group_ = false;
   double step_size_ = kDefaultStepSize;
   int quick_step_iterations_ = 0;  // 0: dWorldStep
+  int lcp_fallbacks_ = 0;
+  struct Snapshot {  // a body's state before a dWorldStep, for the fallback
+    dBodyID body;
+    dReal position[3], quaternion[4], linear[3], angular[3], force[3], torque[3];
+  };
+  std::vector<Snapshot> snapshots_;
   std::uint64_t step_count_ = 0;   // after_step calls so far
   int steps_since_clear_ = 0;
 
