@@ -551,3 +551,35 @@ TEST_CASE("ode pieces of a re-fracture in their parent's group ignore the siblin
   CHECK(w->contact_events().size == 0);
   for (BodyId id : {first, a, b}) CHECK(state(*w, id).linear_velocity.norm() == 0);
 }
+
+TEST_CASE("ode a failed Dantzig step is redone from the saved states with consistent impulses", "[ode]") {
+  // A stack of six boxes: ODE's LCP reports "s <= 0" at its second step (measured, deterministic).
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  std::vector<BodyId> ids;
+  for (int i = 0; i < 6; ++i) ids.push_back(w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0.01 * i, 0.005 * i, 0.1 + 0.2 * i})));
+  int checked = 0;
+  for (int k = 0; k < 240; ++k) {
+    std::vector<BodyState> before;
+    for (BodyId id : ids) before.push_back(state(*w, id));
+    const int fallbacks = w->lcp_fallbacks();
+    w->clear_contact_events();
+    w->step(kDt);
+    if (w->lcp_fallbacks() == fallbacks) continue;
+    // The redone step integrated each body once: its momentum change is gravity plus its contacts.
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const Vector3d dv = state(*w, ids[i]).linear_velocity - before[i].linear_velocity;
+      const Vector3d expected = Vector3d(0, 0, -kG * kDt) + impulse_on(*w, ids[i]);
+      CHECK((dv - expected).norm() < 1e-6);
+    }
+    ++checked;
+  }
+  CHECK(checked >= 1);
+  w->clear_contact_events();
+  w->step(kDt);
+  Vector3d from_ground = Vector3d::Zero();
+  for (const ContactEvent& e : w->contact_events())
+    if (!e.b.valid()) from_ground += e.impulse;
+  CHECK(from_ground.z() == Approx(6 * kG * kDt).epsilon(1e-3));
+  for (int i = 0; i < 6; ++i) CHECK(state(*w, ids[std::size_t(i)]).position.z() == Approx(0.1 + 0.2 * i).margin(1e-3));
+}

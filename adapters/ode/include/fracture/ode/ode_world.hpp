@@ -3,11 +3,14 @@
 // dSpaceID. See fracture/world/world.hpp for the contract.
 //
 // Stepping. ODE has no contact impulses: contact joints are made by the user's near callback.
-// Either call step(dt) (collide, dWorldStep, after_step, empty the contacts), or step ODE
-// yourself: in your near callback call collide(o1, o2) for every pair (it makes the contact
-// joints and remembers them), run dWorldStep/dWorldQuickStep, then call after_step(dt) before the
-// contact joints are destroyed. after_step turns each joint's dJointFeedback force into an
-// impulse (force × dt) and records a ContactEvent.
+// Either call step(dt) (collide, dWorldStep with a QuickStep fallback, after_step, empty the
+// contacts; see set_quick_step), or step ODE yourself: in your near callback call collide(o1, o2)
+// for every pair (it makes the contact joints and remembers them), run dWorldStep or
+// dWorldQuickStep, then call after_step(dt) before the contact joints are destroyed. after_step
+// turns each joint's dJointFeedback force on body 1 into an impulse (f1 × dt) and records a
+// ContactEvent: a is the tracked body (body 1 of the joint) whenever one of the two is tracked,
+// the normal is ODE's contact normal (from b towards a: a resting body's points up, tested), the
+// point lies on a's surface (to within the penetration depth for dCollide's colliders).
 //
 // Bodies and geoms are created and destroyed only between steps: ODE locks the space while
 // dSpaceCollide runs (and asserts), and contact joints still refer to their bodies until the
