@@ -453,8 +453,11 @@ void lcp_message_handler(int errnum, const char* msg, va_list ap) {
     g_lcp_failed = true;  // handled by the fallback: no need to print it
   else if (g_previous_handler)
     g_previous_handler(errnum, msg, ap);
-  else
+  else {  // ODE's own format
+    std::fprintf(stderr, "\nODE Message %d: ", errnum);
     std::vfprintf(stderr, msg, ap);
+    std::fprintf(stderr, "\n");
+  }
 }
 }  // namespace
 
