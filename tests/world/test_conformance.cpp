@@ -266,3 +266,72 @@ TEST_CASE("Conformance: a body prepared on the worker thread is unbreakable unti
   }
   CHECK(broke);
 }
+
+namespace {
+
+// A real engine whose contact events, and the broken body's state, come from a recording: the
+// pieces are still created in the engine, but everything FractureSystem reads is the same for
+// every engine.
+class ReplayWorld final : public fracture::World {
+ public:
+  explicit ReplayWorld(fracture::World& engine) : engine_(engine) {}
+  fracture::BodyId create_body(const fracture::RigidBodyDesc& d) override { return engine_.create_body(d); }
+  void destroy_body(fracture::BodyId id) override { engine_.destroy_body(id); }
+  std::optional<fracture::BodyState> body_state(fracture::BodyId id) const override {
+    if (id == recorded_body) return recorded_state;
+    return engine_.body_state(id);
+  }
+  fracture::ContactEvents contact_events() const override { return {events.data(), events.size()}; }
+  void clear_contact_events() override { events.clear(); }
+  Eigen::Vector3d gravity() const override { return {0, 0, -9.81}; }
+  double step_size() const override { return 1.0 / 60; }
+
+  std::vector<fracture::ContactEvent> events;
+  fracture::BodyId recorded_body;
+  fracture::BodyState recorded_state;
+
+ private:
+  fracture::World& engine_;
+};
+
+}  // namespace
+
+TEST_CASE("Conformance: the same recorded impact gives the same pieces in every engine", "[conformance]") {
+  std::vector<std::string> hashes;
+  for (const std::string& engine : drop::available_engines()) {
+    auto scene = drop::make_scene(engine, 0.5, 0.0);
+    ReplayWorld replay(scene->world());
+    fracture::FractureSystem system(replay);
+    const auto id = system.add_body(glass_body({0, 0, 1}, {0, 0, 0}));
+    REQUIRE(id.ok());
+    const fracture::PreparedBody<double>& body = *system.prepared_body(id.value());
+    // The recording: the body just after landing flat from 3 m, one contact under its lowest node.
+    fracture::BodyState s;
+    s.position = Eigen::Vector3d(0, 0, 1) + body.mass.center;
+    const fracture::PrincipalFrame<double> frame = fracture::principal_frame<double>(body.mass.inertia);
+    s.orientation = Eigen::Quaterniond(frame.axes).normalized();
+    s.mass = body.mass.mass;
+    s.principal_inertia = frame.moments;
+    replay.recorded_body = id.value();
+    replay.recorded_state = s;
+    int lowest = 0;
+    body.mesh.nodes.col(2).minCoeff(&lowest);
+    fracture::ContactEvent e;
+    e.a = id.value();
+    e.inverse_mass_a = 1 / s.mass;
+    e.point = Eigen::Vector3d(0, 0, 1) + body.mesh.nodes.row(lowest).transpose();
+    e.normal = Eigen::Vector3d::UnitZ();
+    e.impulse = Eigen::Vector3d(0, 0, s.mass * std::sqrt(2 * 9.81 * 3.0));
+    replay.events = {e};
+    system.update();  // the impact is evaluated at the first step without a hit
+    const fracture::StepReport& report = system.update();
+    REQUIRE(report.events.size() == 1);
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(report.events[0].hash));
+    INFO(engine << ": " << report.events[0].pieces.size() << " pieces, hash " << hash);
+    CHECK(report.events[0].pieces.size() >= 2);
+    hashes.push_back(hash);
+  }
+  REQUIRE(!hashes.empty());
+  for (const std::string& h : hashes) CHECK(h == hashes.front());
+}
