@@ -583,3 +583,30 @@ TEST_CASE("ode a failed Dantzig step is redone from the saved states with consis
   CHECK(from_ground.z() == Approx(6 * kG * kDt).epsilon(1e-3));
   for (int i = 0; i < 6; ++i) CHECK(state(*w, ids[std::size_t(i)]).position.z() == Approx(0.1 + 0.2 * i).margin(1e-3));
 }
+
+TEST_CASE("ode a block of 48 boxes is stepped with QuickStep and carries its weight", "[ode]") {
+  // About 280 contact joints: above max_dantzig_contacts (Dantzig would take about 0.2 s a step).
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  std::vector<std::pair<BodyId, Vector3d>> boxes;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const Vector3d at(0.2 * i, 0.2 * j, 0.1 + 0.2 * k);
+        boxes.push_back({w->create_body(box_desc({0.1, 0.1, 0.1}, 1, at)), at});
+      }
+  double worst = 0;
+  for (int s = 0; s < 360; ++s) {
+    w->clear_contact_events();
+    w->step(kDt);
+    if (s < 120) continue;
+    double from_ground = 0;
+    for (const ContactEvent& e : w->contact_events())
+      if (!e.b.valid()) from_ground += e.impulse.z();
+    worst = std::max(worst, std::abs(from_ground / (48 * kG * kDt) - 1));
+  }
+  CHECK(w->contact_events().size > std::size_t(w->step_solver().max_dantzig_contacts));
+  CHECK(worst < 1e-3);
+  for (const auto& [id, at] : boxes) CHECK((state(*w, id).position - at).norm() < 1e-3);
+  CHECK(w->lcp_fallbacks() == 0);
+}

@@ -383,6 +383,7 @@ int OdeWorld::collide(dGeomID o1, dGeomID o2) {
     }
     dJointID joint = dJointCreateContact(world_, group_, &contact);
     dJointAttach(joint, b1, b2);
+    ++joints_this_step_;
     if (!record) continue;
     if (feedback_used_ == feedback_pool_.size()) feedback_pool_.emplace_back();
     dJointFeedback* fb = &feedback_pool_[feedback_used_++];
@@ -404,6 +405,7 @@ void OdeWorld::after_step(double dt) {
   }
   pending_.clear();
   feedback_used_ = 0;
+  joints_this_step_ = 0;
   for (auto it = blocked_pairs_.begin(); it != blocked_pairs_.end();)  // not seen: came apart
     it = it->second != step_count_ ? blocked_pairs_.erase(it) : std::next(it);
   ++step_count_;
@@ -433,11 +435,11 @@ void OdeWorld::collide_space(dSpaceID space) {
 void OdeWorld::step(double dt) {
   if (!(std::isfinite(dt) && dt > 0)) return;
   collide_space(space_);
-  if (quick_step_iterations_ > 0) {
-    dWorldSetQuickStepNumIterations(world_, quick_step_iterations_);
-    dWorldQuickStep(world_, dt);
-  } else {
+  if (joints_this_step_ <= solver_.max_dantzig_contacts) {
     dantzig_step(dt);
+  } else {
+    dWorldSetQuickStepNumIterations(world_, std::max(1, solver_.quick_step_iterations));
+    dWorldQuickStep(world_, dt);
   }
   after_step(dt);
   if (!owns_group_) dJointGroupEmpty(group_);  // after_step empties the adapter's own group
@@ -500,7 +502,7 @@ void OdeWorld::dantzig_step(double dt) {
     dBodySetForce(s.body, s.force[0], s.force[1], s.force[2]);
     dBodySetTorque(s.body, s.torque[0], s.torque[1], s.torque[2]);
   }
-  dWorldSetQuickStepNumIterations(world_, kFallbackIterations);
+  dWorldSetQuickStepNumIterations(world_, std::max(1, solver_.quick_step_iterations));
   dWorldQuickStep(world_, dt);
 }
 

@@ -3,8 +3,8 @@
 // dSpaceID. See fracture/world/world.hpp for the contract.
 //
 // Stepping. ODE has no contact impulses: contact joints are made by the user's near callback.
-// Either call step(dt) (collide, dWorldStep with a QuickStep fallback, after_step, empty the
-// contacts; see set_quick_step), or step ODE yourself: in your near callback call collide(o1, o2)
+// Either call step(dt) (collide, dWorldStep or QuickStep, after_step, empty the contacts; see
+// StepSolver), or step ODE yourself: in your near callback call collide(o1, o2)
 // for every pair (it makes the contact joints and remembers them), run dWorldStep or
 // dWorldQuickStep, then call after_step(dt) before the contact joints are destroyed. after_step
 // turns each joint's dJointFeedback force on body 1 into an impulse (f1 × dt) and records a
@@ -130,19 +130,23 @@ class OdeWorld final : public World {
   /// dSpaceCollide (nested spaces too) with collide() as the near callback, the solver (below),
   /// after_step(dt), then empties the contact group.
   void step(double dt);
-  /// The solver step() uses. 0 (the default): dWorldStep, ODE's Dantzig LCP, whose contact forces
-  /// are exact (a resting body reports m·g·dt to rounding) but whose cost grows with the cube of
-  /// an island's constraint rows (a pile of a few hundred pieces: 0.2 to 0.7 s per step, measured).
-  /// Its pivoting can fail on the degenerate contact sets of debris ("LCP internal error") and
-  /// then returns forces that launch pieces at km/s (measured); step() catches that message, puts
-  /// every body with a geom in the space back to its state before the step and redoes the step
-  /// with dWorldQuickStep (kFallbackIterations), counted by lcp_fallbacks(). (A body with no geom
-  /// and no joint in such a world would be integrated twice.)
-  /// iterations > 0: always dWorldQuickStep (projected Gauss-Seidel) with that many iterations,
-  /// linear in the rows, with impulses accurate to the iterations' convergence (a resting stack
-  /// of three boxes: within 1e-3 of m·g·dt at 100 iterations, 50 % off at 40).
-  void set_quick_step(int iterations) { quick_step_iterations_ = iterations > 0 ? iterations : 0; }
-  static constexpr int kFallbackIterations = 100;
+  /// How step() solves. dWorldStep, ODE's Dantzig LCP, gives exact contact forces (a resting
+  /// body reports m·g·dt to rounding) but its cost explodes with an island's rows (one island of
+  /// boxes, measured: 62 contacts 2.6 ms, 127 contacts 9.6 ms, 287 contacts 233 ms, 742 contacts
+  /// 6.9 s per step), so a step with more contact joints than max_dantzig_contacts uses
+  /// dWorldQuickStep (projected Gauss-Seidel, linear: 742 contacts 4.7 ms) instead, with
+  /// impulses as accurate as its iterations converge (a resting stack of three boxes: within 1e-3
+  /// of m·g·dt at 100 iterations, 50 % off at 40). Dantzig's pivoting can also fail on
+  /// degenerate contact sets ("LCP internal error"; the forces it then returns launched debris
+  /// at km/s, measured): step() catches that message, puts every body with a geom in the space
+  /// back to its state before the step and redoes it with QuickStep, counted by lcp_fallbacks().
+  /// (A body with no geom and no joint would be integrated twice.)
+  struct StepSolver {
+    int max_dantzig_contacts = 128;   ///< dWorldStep up to this many contact joints in a step
+    int quick_step_iterations = 100;  ///< dWorldQuickStep iterations above it and after a failed dWorldStep
+  };
+  void set_step_solver(const StepSolver& solver) { solver_ = solver; }
+  const StepSolver& step_solver() const { return solver_; }
   /// How many dWorldStep steps were redone with QuickStep since construction.
   int lcp_fallbacks() const { return lcp_fallbacks_; }
 
@@ -211,7 +215,8 @@ class OdeWorld final : public World {
   bool owns_world_ = false;  // world_ and space_
   bool owns_group_ = false;
   double step_size_ = kDefaultStepSize;
-  int quick_step_iterations_ = 0;  // 0: dWorldStep
+  StepSolver solver_;
+  int joints_this_step_ = 0;  // contact joints collide() made since the last after_step
   int lcp_fallbacks_ = 0;
   struct Snapshot {  // a body's state before a dWorldStep, for the fallback
     dBodyID body;
