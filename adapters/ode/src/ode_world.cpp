@@ -147,14 +147,7 @@ BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
     shape_by_geom_[parts[k].geom] = &s;
   }
 
-  std::uint32_t index;
-  if (!free_slots_.empty()) {
-    index = free_slots_.back();
-    free_slots_.pop_back();
-  } else {
-    index = std::uint32_t(slots_.size());
-    slots_.emplace_back();
-  }
+  const std::uint32_t index = allocate_slot();
   Slot& slot = slots_[index];
   slot.body = body;
   slot.owned = true;
@@ -166,17 +159,21 @@ BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
   return {index, slot.generation};
 }
 
+// A free slot (its generation already moved on when it was freed), or a new one.
+std::uint32_t OdeWorld::allocate_slot() {
+  if (free_slots_.empty()) {
+    slots_.emplace_back();
+    return std::uint32_t(slots_.size() - 1);
+  }
+  const std::uint32_t index = free_slots_.back();
+  free_slots_.pop_back();
+  return index;
+}
+
 BodyId OdeWorld::adopt(dBodyID body, double friction, double restitution) {
   if (!body || dBodyGetWorld(body) != world_ || !valid_material(friction, restitution)) return {};
   if (const int existing = slot_index(body); existing >= 0) return id_of(existing);
-  std::uint32_t index;
-  if (!free_slots_.empty()) {
-    index = free_slots_.back();
-    free_slots_.pop_back();
-  } else {
-    index = std::uint32_t(slots_.size());
-    slots_.emplace_back();
-  }
+  const std::uint32_t index = allocate_slot();
   Slot& slot = slots_[index];
   slot.body = body;
   slot.owned = false;

@@ -198,6 +198,7 @@ class OdeWorld final : public World {
 
   OdeWorld(dWorldID world, dSpaceID space, dJointGroupID group, bool owns_world);
   const Slot* find(BodyId id) const;
+  std::uint32_t allocate_slot();
   int slot_index(dBodyID body) const;  // -1: not tracked
   BodyId id_of(int index) const;
   Material material_of(dGeomID geom) const;
