@@ -44,3 +44,7 @@ if(TARGET drop_scene)
     target_compile_options(bench_rain PRIVATE -Wall -Wextra)
   endif()
 endif()
+
+# Speed against accuracy, and where methods fail (with the soak): one directory each.
+add_subdirectory(accuracy)
+add_subdirectory(failures)

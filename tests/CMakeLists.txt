@@ -161,6 +161,10 @@ if(TARGET drop_scene)
   add_subdirectory(world)
 endif()
 
+# Bad input (every stage) and the stability suite (where naive methods fail).
+add_subdirectory(reliability)
+add_subdirectory(stability)
+
 # drop_benchmark: the main job. The reference drop's hash is pinned: the same inputs and seed
 # must give the same pieces (update the pin only for an intended change of the pieces).
 if(TARGET drop_benchmark)

@@ -1,0 +1,1 @@
+# reliability tests: filled in by its issue-8 work.

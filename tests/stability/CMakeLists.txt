@@ -1,0 +1,1 @@
+# stability tests: filled in by its issue-8 work.
