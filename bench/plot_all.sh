@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Regenerates every chart in bench/charts from the result CSVs in bench/results:
+#   plot_drops.py     pieces against height / toughness, fracture time against pieces (drop_*.csv)
+#   plot_accuracy.py  speed against accuracy, energy against resolution, pieces against resolution (accuracy*.csv)
+#   plot_fracture.py  fracture time per phase against pieces, naive-loop and voro++ ratios (fracture_event.csv)
+#   plot_failures.py  where naive methods fail (failure_*.csv), when that script is present
+#
+#   bash bench/plot_all.sh                      # charts only, from the CSVs already in bench/results
+#   bash bench/plot_all.sh --rerun              # re-run the benchmarks first (Release build in ./build)
+#   bash bench/plot_all.sh --rerun --build DIR  # ... with the benchmarks of another build directory
+#   --results DIR, --charts DIR                 # read / write elsewhere than bench/results, bench/charts
+#
+# --rerun configures and builds the benchmark targets (-DFRACTURE_BUILD_BENCH=ON) and runs, each
+# writing its CSV (and table) into bench/results:
+#   bench_accuracy --hertz --prefix bench/results/accuracy          (~15-20 min on 2 shared cores)
+#   bench_fracture --runs 5 --csv bench/results/fracture_event.csv  (a few minutes: the naive loop)
+#   bench_failures --out bench/results                              (when built)
+#   drop_benchmark --sweep height 1-10 m x 5 seeds, --sweep toughness 8-150 J/m^2 at 5, 8, 12 m x 3 seeds (Bullet)
+# The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(dirname "$here")
+results="$here/results"
+charts="$here/charts"
+build="$root/build"
+rerun=0
+python=/usr/bin/python3
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --rerun) rerun=1 ;;
+    --build) build=$(realpath -m "$2"); shift ;;
+    --results) results=$(realpath -m "$2"); shift ;;
+    --charts) charts=$(realpath -m "$2"); shift ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;;
+    *) echo "plot_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+if ! "$python" -c 'import matplotlib' 2>/dev/null; then
+  echo "plot_all.sh: $python has no matplotlib (Debian: sudo apt-get install python3-matplotlib)" >&2
+  exit 1
+fi
+mkdir -p "$results" "$charts"
+
+if [[ $rerun == 1 ]]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFRACTURE_BUILD_BENCH=ON >/dev/null
+  targets=(bench_accuracy bench_fracture drop_benchmark)
+  grep -q 'bench_failures' "$root/bench/failures/CMakeLists.txt" 2>/dev/null && targets+=(bench_failures)
+  for t in "${targets[@]}"; do
+    cmake --build "$build" --target "$t" --parallel 2 || echo "plot_all.sh: could not build $t; its charts use the CSVs already there" >&2
+  done
+  bin="$build/bench"
+  cd "$root"
+  if [[ -x "$bin/bench_accuracy" ]]; then
+    echo "== bench_accuracy"
+    "$bin/bench_accuracy" --hertz --prefix "$results/accuracy" | tee "$results/accuracy.txt"
+  fi
+  if [[ -x "$bin/bench_fracture" ]]; then
+    echo "== bench_fracture"
+    "$bin/bench_fracture" --runs 5 --csv "$results/fracture_event.csv" | tee "$results/fracture_event.txt"
+  fi
+  failures=$(find "$build" -name bench_failures -type f -perm -u+x 2>/dev/null | head -1)
+  if [[ -n "$failures" ]]; then
+    echo "== bench_failures"
+    "$failures" --out "$results"
+  fi
+  drop=$(find "$build" -name drop_benchmark -type f -perm -u+x 2>/dev/null | head -1)
+  if [[ -n "$drop" ]]; then
+    echo "== drop_benchmark sweeps (Bullet)"
+    "$drop" --engine bullet --sweep height --from 1 --to 10 --steps 10 --repeat 5 --jobs 2 \
+      --csv "$results/drop_height_bullet.csv" > "$results/drop_height_bullet.txt"
+    for h in 5 8 12; do
+      "$drop" --engine bullet --height "$h" --sweep toughness --from 8 --to 150 --steps 7 --repeat 3 --jobs 2 \
+        --csv "$results/drop_toughness_${h}m_bullet.csv" > "$results/drop_toughness_${h}m_bullet.txt"
+    done
+  fi
+fi
+
+status=0
+run() {
+  echo "== $*"
+  "$python" "$@" || { echo "plot_all.sh: $1 failed" >&2; status=1; }
+}
+run "$here/plot_drops.py" "$results" "$charts"
+run "$here/plot_accuracy.py" "$results" "$charts"
+run "$here/plot_fracture.py" "$results" "$charts"
+if [[ -f "$here/plot_failures.py" ]]; then
+  if compgen -G "$results/failure_*.csv" >/dev/null; then
+    run "$here/plot_failures.py" --results "$results" --charts "$charts"
+  else
+    echo "== plot_failures.py skipped: no $results/failure_*.csv yet (build/bench/bench_failures --out bench/results)"
+  fi
+fi
+echo "charts in $charts:"
+ls -1 "$charts"/*.png
+exit $status
