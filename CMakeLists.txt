@@ -20,9 +20,11 @@ option(FRACTURE_BULLET_DOUBLE "Use Bullet's double-precision build (bullet-float
 option(FRACTURE_WITH_ODE "Build the ODE adapter fracture::ode" ON)
 option(FRACTURE_REQUIRE_ALL_BACKENDS "A missing optional dependency is a configure error" OFF)
 option(FRACTURE_INSTALL "Generate the install rules" ${FRACTURE_TOP_LEVEL})
+option(FRACTURE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs Clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FractureDependencies)
+include(FractureSanitize)   # FRACTURE_SANITIZE=ON|address,undefined|...: must precede every target
 
 # --- core: header-only, C++17, Eigen + tinyobjloader ---------------------------------------
 add_library(fracture INTERFACE)
@@ -69,6 +71,9 @@ endif()
 if(FRACTURE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FRACTURE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(FRACTURE_INSTALL)
   include(FractureInstall)

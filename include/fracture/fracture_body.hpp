@@ -118,6 +118,9 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
                                              const RigidMotion<Scalar>& motion, const FractureSettings& settings = {}) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const int T = mesh.num_tets(), N = mesh.num_nodes();
+  if (!(settings.toughness >= 0) || !std::isfinite(settings.toughness))  // 0 means the material's; a negative or NaN override is a mistake
+    return Error{ErrorCode::InvalidArgument, "fracture: settings.toughness Gc = " + std::to_string(settings.toughness) +
+                                                 " must be finite and > 0 (J/m^2), or 0 for the material's"};
   const double Gc = settings.toughness > 0 ? settings.toughness : material.toughness;
   if (!(Gc > 0) || !std::isfinite(Gc)) return Error{ErrorCode::InvalidArgument, "fracture: toughness Gc must be positive and finite"};
   if (!(settings.eta > 0 && settings.eta < 1)) return Error{ErrorCode::InvalidArgument, "fracture: eta must lie in (0, 1)"};

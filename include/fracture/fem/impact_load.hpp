@@ -193,9 +193,13 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
   using V3 = Eigen::Vector3d;
   try {
     if (input.contacts.empty()) return Error{ErrorCode::InvalidArgument, "impact: no contacts"};
-    for (const Contact& c : input.contacts)
-      if (!detail::finite3(c.point) || !detail::finite3(c.normal) || !detail::finite3(c.impulse))
-        return Error{ErrorCode::NonFiniteValue, "impact: a contact point, normal or impulse is not finite"};
+    for (size_t i = 0; i < input.contacts.size(); ++i) {
+      const Contact& c = input.contacts[i];
+      const char* bad = !detail::finite3(c.point) ? "point" : !detail::finite3(c.normal) ? "normal" : !detail::finite3(c.impulse) ? "impulse" : nullptr;
+      if (bad)
+        return Error{ErrorCode::NonFiniteValue, "impact: the " + std::string(bad) + " of contact " + std::to_string(i) +
+                                                    " is not finite (NaN or Inf)"};
+    }
     if (!detail::finite3(input.body_velocity) || !detail::finite3(input.body_angular_velocity))
       return Error{ErrorCode::NonFiniteValue, "impact: the body velocity is not finite"};
     if (!(input.other_mass > 0) || std::isnan(input.other_mass))

@@ -3,6 +3,7 @@
 // welded, outward surface the mesher can use, or the first fatal problem as an Error.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 #include <algorithm>
 #include <array>
 #include <cmath>

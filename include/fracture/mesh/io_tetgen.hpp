@@ -27,15 +27,16 @@ inline std::string tetgen_base(const std::string& path) {
   return path;
 }
 
-inline Result<TetMesh<double>> read_tetgen_impl(const std::string& path, TetMeshReport* report) {
-  const std::string base = tetgen_base(path);
+// Parses the texts of X.node and X.ele (`base` = X names them in messages). The .ele text is
+// asked for only once the .node text has parsed (`ele_text()` returns it, or the error reading it).
+template <class EleText>
+Result<TetMesh<double>> parse_tetgen_impl(const std::string& base, const std::string& node_text, EleText&& ele_text,
+                                          TetMeshReport* report) {
   const std::string node_path = base + ".node", ele_path = base + ".ele";
   std::vector<std::string_view> tok;
 
   // .node: "<#points> <dim = 3> <#attributes> <#boundary markers (0 or 1)>", then
   // "<point #> <x> <y> <z> [attributes] [marker]". The first point number (0 or 1) sets the base.
-  std::string node_text;
-  if (Status s = read_text_file(node_path, node_text); !s) return s.error();
   TextCursor nodes_in(node_text, '#');
   if (!nodes_in.next_line(tok)) return Error{ErrorCode::EmptyFile, "'" + node_path + "' holds no data"};
   long long count = 0, dim = 3, attributes = 0, markers = 0;
@@ -77,9 +78,9 @@ inline Result<TetMesh<double>> read_tetgen_impl(const std::string& path, TetMesh
 
   // .ele: "<#tets> <nodes per tet (4)> <#region attributes (0 or 1)>", then
   // "<tet #> <n1> <n2> <n3> <n4> [attribute]".
-  std::string ele_text;
-  if (Status s = read_text_file(ele_path, ele_text); !s) return s.error();
-  TextCursor tets_in(ele_text, '#');
+  Result<std::string> ele = ele_text();
+  if (!ele) return ele.error();
+  TextCursor tets_in(ele.value(), '#');
   if (!tets_in.next_line(tok)) return Error{ErrorCode::EmptyFile, "'" + ele_path + "' holds no data"};
   long long tet_count = 0, per_tet = 4, regions = 0;
   if (!parse_int(tok[0], tet_count) || (tok.size() > 1 && !parse_int(tok[1], per_tet)) ||
@@ -113,6 +114,17 @@ inline Result<TetMesh<double>> read_tetgen_impl(const std::string& path, TetMesh
   return make_tet_mesh<double>(std::move(nodes), std::move(tets), report, base + ".node/.ele");
 }
 
+inline Result<TetMesh<double>> read_tetgen_impl(const std::string& path, TetMeshReport* report) {
+  const std::string base = tetgen_base(path);
+  std::string node_text;
+  if (Status s = read_text_file(base + ".node", node_text); !s) return s.error();
+  return parse_tetgen_impl(base, node_text, [&]() -> Result<std::string> {
+    std::string text;
+    if (Status s = read_text_file(base + ".ele", text); !s) return s.error();
+    return text;
+  }, report);
+}
+
 }  // namespace detail
 
 /// Reads a TetGen mesh: `path` is X.node, X.ele or the base name X; both X.node and X.ele are
@@ -131,6 +143,17 @@ inline Result<TetMesh<double>> read_tetgen(const std::string& path, TetMeshRepor
     return detail::read_tetgen_impl(path, report);
   } catch (...) {
     return detail::error_from_exception("reading '" + path + "'");
+  }
+}
+
+/// Parses a TetGen mesh held in memory (the texts of X.node and X.ele); `base` names it in
+/// messages. Same format, checks and errors as read_tetgen (for fuzzing and embedded meshes).
+inline Result<TetMesh<double>> parse_tetgen(const std::string& node_text, const std::string& ele_text,
+                                            TetMeshReport* report = nullptr, const std::string& base = "TetGen text") {
+  try {
+    return detail::parse_tetgen_impl(base, node_text, [&]() -> Result<std::string> { return ele_text; }, report);
+  } catch (...) {
+    return detail::error_from_exception("parsing '" + base + "'");
   }
 }
 

@@ -3,6 +3,7 @@
 // validated and repaired where the repair is unambiguous. Every reader calls it.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 #include <algorithm>
 #include <array>
 #include <cmath>

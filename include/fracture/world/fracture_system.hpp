@@ -255,6 +255,9 @@ inline BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const st
 
 inline Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
   if (Status s = validate_material(desc.material); !s) return s.error();
+  if (!(desc.fracture.toughness >= 0) || !std::isfinite(desc.fracture.toughness))
+    return Error{ErrorCode::InvalidArgument, "add_body: fracture.toughness Gc = " + std::to_string(desc.fracture.toughness) +
+                                                 " must be finite and > 0 (J/m^2), or 0 for the material's"};
   const double Gc = desc.fracture.toughness > 0 ? desc.fracture.toughness : desc.material.toughness;
   if (!(Gc > 0) || !std::isfinite(Gc)) return Error{ErrorCode::InvalidArgument, "add_body: toughness Gc must be positive and finite"};
   if (!(desc.fracture.eta > 0 && desc.fracture.eta < 1)) return Error{ErrorCode::InvalidArgument, "add_body: eta must lie in (0, 1)"};
@@ -405,12 +408,26 @@ inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
       h.other_inverse_mass = other_inverse_mass;
     }
   };
+  int bad_events = 0;
+  std::string first_bad;
   for (const ContactEvent& e : events) {
-    if (!e.impulse.allFinite() || !e.point.allFinite() || !e.normal.allFinite()) continue;
+    // An engine's NaN/Inf (or a negative inverse mass) never reaches the load: the event is
+    // dropped and, when it touches a breakable body, reported.
+    auto inverse_mass_ok = [](double w) { return w >= 0 && std::isfinite(w); };
+    const char* bad = !e.impulse.allFinite() ? "impulse" : !e.point.allFinite() ? "point" : !e.normal.allFinite() ? "normal"
+                      : !inverse_mass_ok(e.inverse_mass_a) || !inverse_mass_ok(e.inverse_mass_b) ? "inverse mass" : nullptr;
+    if (bad) {
+      if ((bodies_.count(e.a) || bodies_.count(e.b)) && bad_events++ == 0)
+        first_bad = std::string(bad) + " of a contact between bodies " + std::to_string(e.a.index) + " and " + std::to_string(e.b.index);
+      continue;
+    }
     last_step = std::max(last_step, e.step);
     if (bodies_.count(e.a)) add(e.a, e.b, e.inverse_mass_b, e.point, e.normal, e.impulse);
     if (bodies_.count(e.b)) add(e.b, e.a, e.inverse_mass_a, e.point, -e.normal, -e.impulse);
   }
+  if (bad_events > 0)
+    report_.errors.push_back("contact events: " + std::to_string(bad_events) +
+                             " with a NaN/Inf value (or a negative inverse mass) from the engine ignored; first: the " + first_bad);
   const double step = world_.step_size() * (last_step + 1);
   const double resting = settings_.resting_factor * world_.gravity().norm() * step;
 
