@@ -52,6 +52,31 @@ def with_errors(rows):
     return ref
 
 
+def extrapolate(ns, es):
+    """Richardson-style estimate from the three finest meshes: E(N) = E_inf - C N^-q. Returns
+    (E_inf, q), or None when the three energies are not monotone (no such fit)."""
+    if len(ns) < 3:
+        return None
+    (n1, n2, n3), (e1, e2, e3) = ns[-3:], es[-3:]
+    d1, d2 = e2 - e1, e3 - e2
+    if d1 == 0 or d2 / d1 <= 0:
+        return None
+    target = d2 / d1
+
+    def f(q):
+        return (n3 ** -q - n2 ** -q) / (n2 ** -q - n1 ** -q) - target
+
+    lo, hi = 1e-3, 4.0
+    if f(lo) * f(hi) > 0:
+        return None
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        (lo, hi) = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
+    q = 0.5 * (lo + hi)
+    c = d2 / (n2 ** -q - n3 ** -q)
+    return e3 + c * n3 ** -q, q
+
+
 def pareto(points):
     """Indices of the non-dominated points (minimise both coordinates)."""
     order = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
@@ -91,7 +116,9 @@ def speed_panel(ax, rows, xkey, xlabel, label_tets):
 
 def chart_speed(rows, ref, charts, machine):
     load = rows[0]["load"]
-    rs = [r for r in rows if r["load"] == load and r["error"] > 0 and not math.isnan(r["error"])]
+    # The finest mesh is the reference: its rows' "errors" are solver round-off (<1e-7), not discretization.
+    finest = max(int(r["tets"]) for r in rows if r["load"] == load)
+    rs = [r for r in rows if r["load"] == load and int(r["tets"]) != finest and not math.isnan(r["error"])]
     if not rs:
         return
     fig, axes = plt.subplots(1, 2, figsize=(13.5, 6.2), sharey=True)
@@ -123,21 +150,53 @@ def chart_speed(rows, ref, charts, machine):
 
 
 def chart_energy(rows, charts, machine):
-    fig, ax = plt.subplots(figsize=(7.5, 5))
+    near_key = "energy_within_0.25m_J"
+    two = near_key in rows[0]
+    fig, axes = plt.subplots(1, 2 if two else 1, figsize=(13.5 if two else 7.5, 5.4), squeeze=False)
+    ax = axes[0][0]
     first = rows[0]["backend"]
     for load, ls in zip(sorted({r["load"] for r in rows}, key=lambda s: s != rows[0]["load"]), ["-", "--", ":"]):
         for mode in MODE_MARKER:
             rs = sorted((r for r in rows if r["load"] == load and r["mode"] == mode and r["backend"] == first),
                         key=lambda r: int(r["tets"]))
             if rs:
-                ax.plot([int(r["tets"]) for r in rs], [float(r["energy_J"]) for r in rs], ls=ls, marker=MODE_MARKER[mode],
-                        label=f"{load}, {mode}")
+                ns, es = [int(r["tets"]) for r in rs], [float(r["energy_J"]) for r in rs]
+                line, = ax.plot(ns, es, ls=ls, marker=MODE_MARKER[mode], label=f"{load}, {mode}")
+                fit = extrapolate(ns, es)
+                if fit:
+                    print(f"extrapolated E_S ({load}, {mode}): {fit[0]:.1f} J, E(N) = E_inf - C N^-{fit[1]:.2f}; "
+                          f"finest mesh {es[-1]:.1f} J ({100 * abs(es[-1] - fit[0]) / fit[0]:.2g}% below)")
+                    if mode == "linear":
+                        ax.axhline(fit[0], color=line.get_color(), lw=0.8, ls=":")
+                        ax.annotate(f"extrapolated {fit[0]:.0f} J (order {fit[1]:.2f} in N)", (ns[0], fit[0]),
+                                    textcoords="offset points", xytext=(0, 4), fontsize=7.5, color=line.get_color())
+                else:
+                    print(f"no extrapolation for ({load}, {mode}): the three finest energies are not monotone or do not fit")
     ax.set_xscale("log")
     ax.set_xlabel("tets")
     ax.set_ylabel("strain energy E_S of the impact (J)")
-    ax.set_title(f"Strain energy against resolution ({first})\n{machine}", fontsize=10)
+    ax.set_title(f"Strain energy against resolution ({first}): the fixed patch levels off,\n"
+                 "the Hertz patch (raised to one surface triangle) keeps growing", fontsize=10)
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
+    if two:  # where the energy is: near the contact or far from it (fixed-patch load, linear)
+        ax2 = axes[0][1]
+        rs = sorted((r for r in rows if r["load"] == rows[0]["load"] and r["mode"] == "linear" and r["backend"] == first),
+                    key=lambda r: int(r["tets"]))
+        ns = [int(r["tets"]) for r in rs]
+        near = [float(r[near_key]) for r in rs]
+        mid = [float(r["energy_within_0.5m_J"]) - float(r[near_key]) for r in rs]
+        far = [float(r["energy_J"]) - float(r["energy_within_0.5m_J"]) for r in rs]
+        ax2.stackplot(ns, near, mid, far, labels=["tets within 0.25 m of the contact", "0.25 - 0.5 m", "beyond 0.5 m (legs, head, ...)"],
+                      colors=["tab:red", "tab:orange", "tab:gray"], alpha=0.75)
+        ax2.set_xscale("log")
+        ax2.set_xlabel("tets")
+        ax2.set_ylabel("strain energy (J), stacked by tet-centroid distance from the contact")
+        ax2.set_title(f"Where the energy is: {rows[0]['load']} load, linear", fontsize=10)
+        ax2.grid(True, which="both", alpha=0.25)
+        ax2.legend(fontsize=8, loc="upper left")
+        for n, a, b, c in zip(ns, near, mid, far):
+            print(f"  {n:7d} tets: E_S {a + b + c:8.1f} J = {a:7.1f} within 0.25 m + {b:7.1f} to 0.5 m + {c:7.1f} beyond")
     fig.tight_layout()
     out = os.path.join(charts, "accuracy_energy.png")
     fig.savefig(out, dpi=120)
@@ -148,21 +207,27 @@ def chart_energy(rows, charts, machine):
 def chart_pieces(pieces, charts, machine):
     groups = {}
     for r in pieces:
-        groups.setdefault((r["load"], float(r["strength_Pa"])), {}).setdefault(int(r["tets"]), []).append(int(r["pieces"]))
+        key = (r["load"], float(r["strength_Pa"]), r.get("cut", "midpoint"))
+        groups.setdefault(key, {}).setdefault(int(r["tets"]), []).append(int(r["pieces"]))
     fig, ax = plt.subplots(figsize=(8, 5.2))
-    keys = sorted(groups, key=lambda k: (k[0] != pieces[0]["load"], -k[1]))
+    keys = sorted(groups, key=lambda k: (k[0] != pieces[0]["load"], k[2] != "midpoint", -k[1]))
     shift = {k: 1.0 + 0.045 * (i - (len(keys) - 1) / 2) for i, k in enumerate(keys)}  # side by side on the log axis
     for k in keys:
-        load, sigma = k
+        load, sigma, cut = k
         g = groups[k]
         xs = sorted(g)
         med = [statistics.median(g[x]) for x in xs]
         lo = [m - min(g[x]) for x, m in zip(xs, med)]
         hi = [max(g[x]) - m for x, m in zip(xs, med)]
         crit = f"strength {sigma / 1e6:g} MPa" if sigma > 0 else "energy only"
+        budget = sorted(x for x in xs if 2 * sum(int(r["points_budget_reached"]) for r in pieces
+                                                 if (r["load"], float(r["strength_Pa"]), r.get("cut", "midpoint")) == k
+                                                 and int(r["tets"]) == x) >= len(g[x]))
+        if budget:
+            crit += f";\n  points budget hit from {budget[0]:,} tets"
         xs_s = [x * shift[k] for x in xs]
         line = ax.errorbar(xs_s, med, yerr=[lo, hi], marker="o", capsize=3, ls="-" if load == pieces[0]["load"] else "--",
-                           label=f"{load} load, {crit}")
+                           label=f"{load} load, {crit}, {cut} cuts")
         colour = line[0].get_color()
         for x, xv in zip(xs, xs_s):  # interquartile box
             q = statistics.quantiles(g[x], n=4) if len(g[x]) > 1 else [g[x][0]] * 3
@@ -174,11 +239,11 @@ def chart_pieces(pieces, charts, machine):
     ax.set_xlabel("tets")
     n = len(next(iter(next(iter(groups.values())).values())))
     gc = float(pieces[0]["Gc"])
-    ax.set_ylabel(f"pieces (median; bars min-max, boxes quartiles over {n} seeds)")
-    ax.set_title(f"Is the fracture mesh-independent? Same impact, Gc {gc:g} J/m², "
-                 f"{pieces[0].get('material', 'porcelain')}\n{machine}", fontsize=10)
+    ax.set_ylabel(f"pieces (1: did not break; median, bars min-max, boxes quartiles over {n} seeds)", fontsize=9)
+    ax.set_title(f"Is the fracture mesh-independent? The same impact (spot, 1 m side drop) on each mesh,\n"
+                 f"Gc {gc:g} J/m², {pieces[0].get('material', 'porcelain')}, {n} seeds per mesh", fontsize=10)
     ax.grid(True, which="both", alpha=0.25)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     out = os.path.join(charts, "accuracy_pieces.png")
     fig.savefig(out, dpi=120)

@@ -4,22 +4,32 @@
 // One fixed impact on spot (assets/spot.obj): the body falls 1 m on its side onto rigid ground,
 // contact on the flank (the same input-surface point, projected onto each mesh), normal impulse
 // 1.5 m v (restitution 0.5), Hertz contact time. The patch radius is fixed (--patch-radius, default
-// 0.25 m), so that every mesh resolves the load and the energy difference between meshes is the
-// discretization error alone; with the Hertz radius (a few cm for this drop, raised to about one
+// 0.25 m), so that every mesh resolves the load and the energy difference between meshes is
+// discretization error (of the shape, which the mesher approximates: the volume grows by 14% from
+// 532 to 157k tets, and of the displacement field); with the Hertz radius (a few cm for this drop, raised to about one
 // surface triangle by make_impact_load) the energy follows the mesh like a point load's and never
 // converges. --hertz adds that load as a second series (first backend only), to show it.
 //
 // For every mesh resolution (--targets, ascending; the last is the reference) × solver backend
-// (--backends) × solve mode (linear, corotational) it measures, each as the median of several runs:
+// (--backends) × solve mode (linear, corotational) it measures, each as the median (and the
+// fastest) of up to --runs runs (fewer once a measurement's runs took --budget seconds):
 //   prepare (elements, pattern, assembly, factorization; reported apart, not part of an impact),
 //   an impact = load (make_impact_load) + solve (solve_impact) + strain energy,
-// and the strain energy E_S. The error of a row is |E_S - E_ref| / E_ref, E_ref the finest mesh's
-// energy for the same load and mode, from the first backend that ran at the finest mesh.
-// Then, on each mesh (first backend, linear mode), the fracture of that impact with --seeds seeds:
-// pieces, points and phase times, to see whether the piece count depends on the mesh.
+// and the strain energy E_S, how much of it lies within 0.25 m and 0.5 m of the contact, and the
+// largest principal stress. The error of a row is |E_S - E_ref| / E_ref, E_ref the finest mesh's
+// energy for the same load and mode (plot_accuracy.py computes it from the CSV; the closing table
+// here too). Eigen LDLT is skipped above --ldlt-max-tets (default 100k: its prepare took 227 s at
+// 105k tets against CHOLMOD's 5 s, and would take longer than the rest of the run at 157k).
 //
-// Each mesh is built once and kept for all backends, modes and seeds. Rows stream to the CSVs as
-// they are measured (a long run interrupted still leaves its rows).
+// Then, on each mesh (first backend, linear mode, the energy capped by the kinetic energy removed
+// as FractureSystem does), the fracture of that impact with seeds 1..--seeds, at --Gc: the series
+// (material's tensile strength, Midpoint cuts), (energy criterion only, Midpoint) and (material's
+// strength, Bisector) on the fixed-patch load, and the first of them on the Hertz load: pieces,
+// points and phase times, to see whether the piece count depends on the mesh.
+//
+// Output: PREFIX.csv (one row per load × mesh × backend × mode), PREFIX_pieces.csv (one row per
+// fracture), PREFIX_meshes.csv (one row per mesh); the log on stdout. Each mesh is built once and
+// kept for every backend, mode and seed. Rows stream to the CSVs as they are measured.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -75,14 +85,16 @@ std::vector<std::string> split(const std::string& s) {
 struct SolveRow {
   std::string load, backend, mode;
   int target = 0, tets = 0, nodes = 0;
-  double prepare_ms = 0;
+  double prepare_ms = 0, prepare_min_ms = 0;  // median and fastest of the runs
   int prepare_runs = 0;
-  double load_ms = 0, solve_ms = 0, energy_ms = 0, impact_ms = 0;
+  double load_ms = 0, solve_ms = 0, energy_ms = 0, impact_ms = 0, impact_min_ms = 0;
   int solve_runs = 0;
   int iterations = 0, cg_iterations = 0;
   double residual = 0;
   bool converged = false;
   double energy = 0, body_mb = 0;
+  double energy_near = 0, energy_mid = 0;  // (J) in the tets whose centroid lies within 0.25 / 0.5 m of the contact point
+  double max_stress = 0;                   // largest principal stress of any tet (Pa)
 };
 
 // The impact of this benchmark on a prepared body.
@@ -108,8 +120,8 @@ int main(int argc, char** argv) {
   std::string prefix = "accuracy", material_name = "porcelain";
   int runs = 5, seeds = 10, max_points = 256;
   double budget_s = 10, patch_radius = 0.25, toughness = 100;
-  std::string strengths_arg = "-1,0";
-  int ldlt_max_tets = 0, pcg_max_tets = 0;
+  std::string strengths_arg = "-1,0", cuts_arg = "midpoint,bisector";
+  int ldlt_max_tets = 100000, pcg_max_tets = 0;
   bool hertz = false, fracture = true;
   app.add_option("--mesh", mesh_path, "Closed OBJ surface");
   app.add_option("--targets", targets_arg, "Target tet counts, comma-separated, ascending; the last is the reference");
@@ -123,6 +135,7 @@ int main(int argc, char** argv) {
   app.add_option("--patch-radius", patch_radius, "Contact patch radius (m) of the fixed load; 0: Hertz");
   app.add_flag("--hertz", hertz, "Also measure the Hertz-radius load (first backend only)");
   app.add_option("--seeds", seeds, "Fracture seeds per mesh (1..N); 0: no fracture");
+  app.add_option("--cuts", cuts_arg, "Cut placements of the fracture series, comma-separated: midpoint, bisector");
   app.add_option("--Gc", toughness, "Fracture toughness (J/m^2); 0: the material's");
   app.add_option("--strengths", strengths_arg, "Tensile strengths (Pa), comma-separated, one fracture series each; -1: the material's; 0: energy criterion only");
   app.add_option("--max-points", max_points, "Budget of fracture points per event");
@@ -131,6 +144,13 @@ int main(int argc, char** argv) {
   fracture = seeds > 0;
   std::vector<double> strengths;
   for (const std::string& t : split(strengths_arg)) strengths.push_back(std::stod(t));
+  std::vector<CutPlacement> cuts;
+  for (const std::string& t : split(cuts_arg)) {
+    if (t == "midpoint") cuts.push_back(CutPlacement::Midpoint);
+    else if (t == "bisector") cuts.push_back(CutPlacement::Bisector);
+    else return std::fprintf(stderr, "unknown cut placement '%s' (known: midpoint, bisector)\n", t.c_str()), 2;
+  }
+  if (seeds > 0 && (strengths.empty() || cuts.empty())) return std::fprintf(stderr, "--strengths and --cuts need a value each\n"), 2;
 
   Result<TriMesh<double>> surface = read_obj(mesh_path);
   if (!surface) return std::fprintf(stderr, "%s\n", surface.error().message.c_str()), 2;
@@ -186,11 +206,11 @@ int main(int argc, char** argv) {
   std::ofstream csv(prefix + ".csv"), pieces_csv, meshes_csv(prefix + "_meshes.csv");
   if (!csv || !meshes_csv) return std::fprintf(stderr, "cannot write %s.csv\n", prefix.c_str()), 2;
   csv << "load,target_tets,tets,nodes,backend,mode,prepare_ms,prepare_runs,load_ms,solve_ms,energy_ms,impact_ms,solve_runs,iterations,"
-         "cg_iterations,residual,converged,energy_J,body_mb\n";
+         "cg_iterations,residual,converged,energy_J,body_mb,prepare_min_ms,impact_min_ms,energy_within_0.25m_J,energy_within_0.5m_J,max_principal_stress_Pa\n";
   meshes_csv << "target_tets,tets,nodes,surface_nodes,mesh_ms,volume_m3,mass_kg\n";
   if (fracture) {
     pieces_csv.open(prefix + "_pieces.csv");
-    pieces_csv << "load,strength_Pa,target_tets,tets,seed,energy_J,kinetic_energy_removed_J,capped,Gc,fractured,pieces,points,points_budget_reached,"
+    pieces_csv << "load,strength_Pa,cut,target_tets,tets,seed,energy_J,kinetic_energy_removed_J,capped,Gc,fractured,pieces,points,points_budget_reached,"
                   "crack_area_m2,fracture_energy_J,max_principal_stress_Pa,ms_points,ms_split,ms_pieces,ms_velocity,ms_fracture,reason\n";
   }
   std::vector<SolveRow> rows;
@@ -266,13 +286,26 @@ int main(int argc, char** argv) {
           row.tets = mesh->num_tets();
           row.nodes = mesh->num_nodes();
           row.prepare_ms = median(prepare_ms);
+          row.prepare_min_ms = *std::min_element(prepare_ms.begin(), prepare_ms.end());
           row.prepare_runs = static_cast<int>(prepare_ms.size());
           row.load_ms = median(t_load), row.solve_ms = median(t_solve), row.energy_ms = median(t_energy), row.impact_ms = median(t_impact);
+          row.impact_min_ms = *std::min_element(t_impact.begin(), t_impact.end());
           row.solve_runs = static_cast<int>(t_impact.size());
           row.iterations = sol->iterations, row.cg_iterations = sol->inner_iterations;
           row.residual = sol->residual, row.converged = sol->converged;
           row.energy = energy->total;
           row.body_mb = static_cast<double>(body->memory_bytes()) / (1024.0 * 1024.0);
+          {
+            const Eigen::Vector3d p = load->patches.at(0).point;
+            for (int t = 0; t < mesh->num_tets(); ++t) {
+              Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+              for (int k = 0; k < 4; ++k) centroid += mesh->nodes.row(mesh->tets(t, k)).transpose() / 4;
+              const double d = (centroid - p).norm();
+              if (d <= 0.25) row.energy_near += energy->energy(t);
+              if (d <= 0.5) row.energy_mid += energy->energy(t);
+            }
+            row.max_stress = energy->principal_stresses.rows() ? energy->principal_stresses.col(0).maxCoeff() : 0.0;
+          }
           rows.push_back(row);
           csv << '"' << row.load << "\"," << row.target << ',' << row.tets << ',' << row.nodes << ',' << row.backend << ',' << row.mode << ','
               << row.prepare_ms << ',' << row.prepare_runs << ',' << row.load_ms << ',' << row.solve_ms << ',' << row.energy_ms << ','
@@ -281,7 +314,7 @@ int main(int argc, char** argv) {
           csv.precision(12);
           csv << row.energy;
           csv.precision(6);
-          csv << ',' << row.body_mb << '\n' << std::flush;
+          csv << ',' << row.body_mb << ',' << row.prepare_min_ms << ',' << row.impact_min_ms << ',' << row.energy_near << ',' << row.energy_mid << ',' << row.max_stress << '\n' << std::flush;
           std::printf("  %-11s %6d tets %-10s %-12s prepare %9.1f ms (x%d) | impact %9.2f ms (load %.2f, solve %.2f, energy %.2f; x%d) | "
                       "%d it, %d CG it, residual %.1e%s | E_S %.8e J | t_c %.3e s, patch %.3e m (%d nodes) | body %.1f MB | %.0f s\n",
                       row.load.c_str(), row.tets, row.backend.c_str(), row.mode.c_str(), row.prepare_ms, row.prepare_runs, row.impact_ms,
@@ -309,35 +342,44 @@ int main(int argc, char** argv) {
           motion.center = body->mass.center;
           motion.linear_velocity = in.body_velocity + c.impulse / body->mass.mass;
           motion.angular_velocity = body->mass.inertia.ldlt().solve((load->patches.at(0).point - body->mass.center).cross(c.impulse));
-          for (const double strength : strengths) {
-          std::vector<double> counts;
-          const double sigma = strength < 0 ? material->tensile_strength : strength;
-          for (int seed = 1; seed <= seeds; ++seed) {
-            FractureSettings fs;
-            fs.toughness = toughness;
-            fs.tensile_strength = strength;
-            fs.max_points = max_points;
-            fs.seed = static_cast<std::uint64_t>(seed);
-            const auto tf = Clock::now();
-            Result<FractureResult<double>> fr = fracture_body(body->mesh, e, material.value(), motion, fs);
-            const double ms = ms_since(tf);
-            if (!fr) return std::fprintf(stderr, "fracture: %s\n", fr.error().message.c_str()), 1;
-            const int n = fr->fractured ? static_cast<int>(fr->pieces.size()) : 1;
-            counts.push_back(n);
-            std::string reason = fr->reason;
-            std::replace(reason.begin(), reason.end(), '"', '\'');
-            pieces_csv << '"' << lc.name << "\"," << sigma << ',' << target << ',' << row.tets << ',' << seed << ',' << e.total << ',' << removed << ','
-                       << (cap.capped ? 1 : 0) << ',' << (toughness > 0 ? toughness : material->toughness) << ',' << (fr->fractured ? 1 : 0)
-                       << ',' << n << ',' << fr->points << ',' << (fr->points_budget_reached ? 1 : 0) << ',' << fr->crack_area << ','
-                       << fr->fracture_energy << ',' << fr->max_principal_stress << ',' << fr->ms_points << ',' << fr->ms_split << ','
-                       << fr->ms_pieces << ',' << fr->ms_velocity << ',' << ms << ",\"" << reason << "\"\n"
-                       << std::flush;
-          }
-          std::sort(counts.begin(), counts.end());
-          std::printf("  %-11s %6d tets fracture over %d seeds, strength %.3g MPa: pieces median %.1f, min %.0f, max %.0f (E_S %.4g J%s)\n",
-                      lc.name.c_str(), row.tets, seeds, sigma / 1e6, median(counts), counts.front(), counts.back(), e.total,
-                      cap.capped ? ", capped" : "");
-          std::fflush(stdout);
+          // Series: the first strength and cut; on the first load also every other strength (first cut)
+          // and every other cut (first strength).
+          std::vector<std::pair<double, CutPlacement>> series;
+          for (size_t si = 0; si < strengths.size(); ++si)
+            for (size_t ci = 0; ci < cuts.size(); ++ci)
+              if ((si == 0 && ci == 0) || (&lc == &loads.front() && (si == 0 || ci == 0))) series.push_back({strengths[si], cuts[ci]});
+          for (const auto& [strength, cut] : series) {
+            std::vector<double> counts;
+            const double sigma = strength < 0 ? material->tensile_strength : strength;
+            const char* cut_name = cut == CutPlacement::Midpoint ? "midpoint" : "bisector";
+            for (int seed = 1; seed <= seeds; ++seed) {
+              FractureSettings fs;
+              fs.toughness = toughness;
+              fs.tensile_strength = strength;
+              fs.cut = cut;
+              fs.max_points = max_points;
+              fs.seed = static_cast<std::uint64_t>(seed);
+              const auto tf = Clock::now();
+              Result<FractureResult<double>> fr = fracture_body(body->mesh, e, material.value(), motion, fs);
+              const double ms = ms_since(tf);
+              if (!fr) return std::fprintf(stderr, "fracture: %s\n", fr.error().message.c_str()), 1;
+              const int n = fr->fractured ? static_cast<int>(fr->pieces.size()) : 1;
+              counts.push_back(n);
+              std::string reason = fr->reason;
+              std::replace(reason.begin(), reason.end(), '"', '\'');
+              pieces_csv << '"' << lc.name << "\"," << sigma << ',' << cut_name << ',' << target << ',' << row.tets << ',' << seed << ','
+                         << e.total << ',' << removed << ',' << (cap.capped ? 1 : 0) << ',' << (toughness > 0 ? toughness : material->toughness)
+                         << ',' << (fr->fractured ? 1 : 0) << ',' << n << ',' << fr->points << ',' << (fr->points_budget_reached ? 1 : 0) << ','
+                         << fr->crack_area << ',' << fr->fracture_energy << ',' << fr->max_principal_stress << ',' << fr->ms_points << ','
+                         << fr->ms_split << ',' << fr->ms_pieces << ',' << fr->ms_velocity << ',' << ms << ",\"" << reason << "\"\n"
+                         << std::flush;
+            }
+            std::sort(counts.begin(), counts.end());
+            std::printf("  %-11s %6d tets fracture over %d seeds, strength %.3g MPa, %s cuts: pieces median %.1f, min %.0f, max %.0f "
+                        "(E_S %.4g J%s)\n",
+                        lc.name.c_str(), row.tets, seeds, sigma / 1e6, cut_name, median(counts), counts.front(), counts.back(), e.total,
+                        cap.capped ? ", capped" : "");
+            std::fflush(stdout);
           }
         }
       }
