@@ -65,3 +65,10 @@ if(TARGET fracture::openvdb AND TARGET fracture::bullet)
   target_link_libraries(hello_bullet PRIVATE fracture::bullet fracture::openvdb)
   target_compile_definitions(hello_bullet PRIVATE FRACTURE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 endif()
+
+# hello_ode: the same with the user's own ODE world and near callback (README).
+if(TARGET fracture::openvdb AND TARGET fracture::ode)
+  add_executable(hello_ode hello_ode/main.cpp)
+  target_link_libraries(hello_ode PRIVATE fracture::ode fracture::openvdb)
+  target_compile_definitions(hello_ode PRIVATE FRACTURE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()
