@@ -88,8 +88,11 @@ def pareto(points):
     return front
 
 
-def speed_panel(ax, rows, xkey, xlabel, label_tets):
+def speed_panel(ax, rows, xkey, xlabel, label_tets, min_key=None):
     pts = [(float(r[xkey]), r["error"]) for r in rows]
+    if min_key and min_key in rows[0]:  # whisker from the fastest run to the median
+        for r, (x, y) in zip(rows, pts):
+            ax.plot([float(r[min_key]), x], [y, y], color=BACKEND_COLOUR.get(r["backend"], "gray"), lw=0.9, alpha=0.6, zorder=1)
     for r, (x, y) in zip(rows, pts):
         ax.scatter(x, y, marker=MODE_MARKER.get(r["mode"], "s"), color=BACKEND_COLOUR.get(r["backend"], "gray"), s=38,
                    edgecolor="black" if r["converged"] == "1" else "red", linewidth=0.4, zorder=3)
@@ -122,7 +125,8 @@ def chart_speed(rows, ref, charts, machine):
     if not rs:
         return
     fig, axes = plt.subplots(1, 2, figsize=(13.5, 6.2), sharey=True)
-    front = speed_panel(axes[0], rs, "impact_ms", "time per impact: load + solve + strain energy (ms, median)", True)
+    front = speed_panel(axes[0], rs, "impact_ms", "time per impact: load + solve + strain energy (ms; marker: median, whisker: fastest run)",
+                        True, "impact_min_ms")
     for r in rs:
         r["first_ms"] = float(r["prepare_ms"]) + float(r["impact_ms"])
     front_p = speed_panel(axes[1], rs, "first_ms", "prepare (elements, assembly, factorization) + one impact (ms, medians)", True)
@@ -260,7 +264,14 @@ def main():
         print(f"plot_accuracy: {path} not found: run build/bench/bench_accuracy --hertz --prefix bench/results/accuracy", file=sys.stderr)
         return 1
     os.makedirs(charts, exist_ok=True)
-    machine = "2 shared cores, Debian 12, GCC 12, Release; medians"
+    machine = "2 cores shared with other jobs, Debian 12, GCC 12, Release"
+    log = os.path.join(results, "accuracy.txt")
+    if os.path.exists(log):
+        with open(log) as f:
+            first = f.readline()
+        if "OPENBLAS_NUM_THREADS=" in first:
+            machine += ", OpenBLAS " + first.split("OPENBLAS_NUM_THREADS=")[1].split()[0] + " thread(s)"
+    machine += "; medians of up to 5 runs"
     rows = read(path)
     ref = with_errors(rows)
     chart_speed(rows, ref, charts, machine)

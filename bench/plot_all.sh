@@ -12,7 +12,7 @@
 #
 # --rerun configures and builds the benchmark targets (-DFRACTURE_BUILD_BENCH=ON) and runs, each
 # writing its CSV (and table) into bench/results:
-#   bench_accuracy --hertz --prefix bench/results/accuracy          (~15-20 min on 2 shared cores)
+#   OPENBLAS_NUM_THREADS=1 bench_accuracy --hertz --prefix bench/results/accuracy   (~12 min on 2 shared cores)
 #   bench_fracture --runs 5 --csv bench/results/fracture_event.csv  (a few minutes: the naive loop)
 #   bench_failures --out bench/results                              (when built)
 #   drop_benchmark --sweep height 1-10 m x 5 seeds, --sweep toughness 8-150 J/m^2 at 5, 8, 12 m x 3 seeds (Bullet)
@@ -56,7 +56,10 @@ if [[ $rerun == 1 ]]; then
   cd "$root"
   if [[ -x "$bin/bench_accuracy" ]]; then
     echo "== bench_accuracy"
-    "$bin/bench_accuracy" --hertz --prefix "$results/accuracy" | tee "$results/accuracy.txt"
+    # One BLAS thread: every backend single-threaded (Eigen's are), and on a shared machine
+    # OpenBLAS' threads made CHOLMOD's impacts 2-3x slower (bench/results/accuracy.md).
+    { echo "# OPENBLAS_NUM_THREADS=1 $bin/bench_accuracy --hertz --prefix $results/accuracy"
+      OPENBLAS_NUM_THREADS=1 "$bin/bench_accuracy" --hertz --prefix "$results/accuracy"; } | tee "$results/accuracy.txt"
   fi
   if [[ -x "$bin/bench_fracture" ]]; then
     echo "== bench_fracture"
