@@ -18,8 +18,8 @@
 // and the strain energy E_S, how much of it lies within 0.25 m and 0.5 m of the contact, and the
 // largest principal stress. The error of a row is |E_S - E_ref| / E_ref, E_ref the finest mesh's
 // energy for the same load and mode (plot_accuracy.py computes it from the CSV; the closing table
-// here too). Eigen LDLT is skipped above --ldlt-max-tets (default 100k: its prepare took 227 s at
-// 105k tets against CHOLMOD's 5 s, and would take longer than the rest of the run at 157k).
+// here too). Eigen LDLT is skipped above --ldlt-max-tets (default 100k: its prepare took 230-360 s at
+// 105k tets against CHOLMOD's 5-10 s, and would take longer than the rest of the run at 157k).
 //
 // Then, on each mesh (first backend, linear mode, the energy capped by the kinetic energy removed
 // as FractureSystem does), the fracture of that impact with seeds 1..--seeds, at --Gc: the series
