@@ -95,6 +95,12 @@ DropResult run_drop(const DropConfig& c) {
   bool broken = false;
   double step_ms = 0;
   const int steps = static_cast<int>(std::ceil(c.seconds / c.dt - 1e-9));
+  DropStep view;
+  view.world = &world;
+  view.body = body.value();
+  view.surface = &desc.surface;
+  view.world_from_rest = Eigen::Translation3d(desc.position) * desc.orientation;
+  if (c.on_step) c.on_step(view);
   for (int k = 0; k < steps; ++k) {
     std::map<BodyId, BodyState> before;  // the states FractureSystem sees (after the step)
     auto ts = std::chrono::steady_clock::now();
@@ -139,6 +145,12 @@ DropResult run_drop(const DropConfig& c) {
         r.mass_rel_error = std::abs(mass - body_mass) / body_mass;
         r.momentum_rel_error = (momentum - parent_momentum).norm() / std::max(parent_momentum.norm(), 1e-30);
       }
+    }
+    if (c.on_step) {
+      view.step = k;
+      view.time = (k + 1) * c.dt;
+      view.report = &report;
+      c.on_step(view);
     }
     if (!report.events.empty()) {
       // Fracture legitimately adds E_S - E_F of kinetic energy: the reference restarts here.

@@ -14,6 +14,18 @@
 
 namespace drop {
 
+/// What an observer of a drop (pictures, recordings) sees: once before the first step
+/// (step -1, no report) and after every step's FractureSystem::update(). It must only read.
+struct DropStep {
+  int step = -1;                                 ///< engine steps done - 1 (-1: before the first)
+  double time = 0;                               ///< simulated time since the release (s)
+  const fracture::World* world = nullptr;
+  const fracture::StepReport* report = nullptr;  ///< this step's (nullptr at step -1)
+  fracture::BodyId body;                         ///< the dropped body (gone once it broke)
+  const fracture::TriMesh<double>* surface = nullptr;  ///< its surface in its rest frame (m)
+  Eigen::Isometry3d world_from_rest = Eigen::Isometry3d::Identity();  ///< its rest frame at the release
+};
+
 struct DropConfig {
   std::string engine = "bullet";
   std::string mesh_name = "spot (embedded)";  ///< for the report
@@ -31,6 +43,7 @@ struct DropConfig {
   /// The mesh's frame in the world (z up). Default: OBJ's y up turned to z up.
   Eigen::Quaterniond orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitX()));
   std::function<void(fracture::FractureSystemSettings&)> tune;  ///< adjusts the system's settings (budgets, ...)
+  std::function<void(const DropStep&)> on_step;                 ///< observer (see DropStep); does not change the drop
 };
 
 struct DropResult {

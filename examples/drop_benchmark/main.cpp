@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "../common/json_line.hpp"
 #include "drop.hpp"
@@ -13,6 +14,9 @@
 #include "engine_scene.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "sweep.hpp"
+#ifdef DROP_HAS_RENDER
+#include "render_frames.hpp"
+#endif
 
 namespace {
 
@@ -42,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", c.seconds, "Simulated time (s)");
   app.add_option("--tets", c.tets, "Target number of tets of the body");
   app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
+  int max_depth = -1;
+  app.add_option("--max-depth", max_depth, "Fracture generations: 1 = only the dropped body breaks (default 2: its pieces too)");
   drop::SweepSpec sweep;
   std::string engine = c.engine, csv;
   app.add_option("--sweep", sweep.parameter, "Sweep a parameter: height (linear) or toughness (log-spaced Gc)");
@@ -51,6 +57,12 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", sweep.repeat, "Seeds per point (seed, seed + 1, ...)");
   app.add_option("--jobs", sweep.jobs, "Drops run at once");
   app.add_option("--csv", csv, "Write one row per drop to this CSV file");
+  std::string render_dir;
+  std::vector<int> render_size{1280, 720};
+  app.add_option("--render", render_dir,
+                 "Write pictures of the drop into this directory: before.png, after_050/200/500.png (ms after the first fracture), "
+                 "exploded.png (crack faces orange), and each scene as .glb");
+  app.add_option("--render-size", render_size, "Width and height of the pictures (pixels)")->expected(2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -69,6 +81,8 @@ int main(int argc, char** argv) {
   if (!(c.size > 1e-3 && c.size < 1e3)) return fail("--size must be in (1e-3, 1e3) m");
   if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
+  if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
+  if (max_depth != -1) c.tune = [max_depth](fracture::FractureSystemSettings& s) { s.max_depth = max_depth; };
   if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness")
     return fail("--sweep must be height or toughness");
   if (!sweep.parameter.empty() && (!(sweep.steps >= 1 && sweep.steps <= 1000) || !std::isfinite(sweep.from) || !std::isfinite(sweep.to)))
@@ -77,6 +91,19 @@ int main(int argc, char** argv) {
   if (sweep.parameter == "height" && !(sweep.from >= 0 && sweep.to >= 0 && sweep.to < 1e4)) return fail("--sweep height needs --from and --to in [0, 1e4) m");
   if (sweep.repeat < 1 || sweep.repeat > 10000) return fail("--repeat must be in [1, 10000]");
   if (sweep.jobs < 1 || sweep.jobs > 256) return fail("--jobs must be in [1, 256]");
+  if (!render_dir.empty() && (!sweep.parameter.empty() || sweep.repeat > 1 || c.engine == "both" || !csv.empty()))
+    return fail("--render pictures one drop: not with --sweep, --repeat, --engine both or --csv");
+  if (render_size.size() != 2 || render_size[0] < 16 || render_size[1] < 16 || render_size[0] > 8192 || render_size[1] > 8192)
+    return fail("--render-size needs a width and a height in [16, 8192] pixels");
+#ifndef DROP_HAS_RENDER
+  if (!render_dir.empty()) return fail("--render: this drop_benchmark was built without stb_image_write and zlib (libstb-dev, zlib1g-dev)");
+#else
+  render::FrameSettings frame_settings;
+  frame_settings.image.width = render_size[0];
+  frame_settings.image.height = render_size[1];
+  render::DropRecorder recorder(frame_settings);
+  if (!render_dir.empty()) c.on_step = [&recorder](const drop::DropStep& step) { recorder.observe(step); };
+#endif
   sweep.engines = c.engine == "both" ? std::vector<std::string>{"bullet", "ode"} : std::vector<std::string>{c.engine};
   fracture::Result<fracture::TriMesh<double>> surface =
       mesh_file.empty() ? fracture::parse_obj(drop::kEmbeddedSpotObj, "embedded spot.obj") : fracture::read_obj(mesh_file);
@@ -125,6 +152,17 @@ int main(int argc, char** argv) {
   else
     std::printf("  did not break%s%s (preparation %.1f ms, mean step %.3f ms)\n", r.unbroken ? ": " : "", r.first_unbroken_reason.c_str(),
                 r.prepare_ms, r.step_ms);
+
+#ifdef DROP_HAS_RENDER
+  if (!render_dir.empty()) {
+    const render::WrittenFrames written = recorder.write(render_dir);
+    if (!written.error.empty()) return fail("--render: " + written.error);
+    std::string names;
+    for (const std::string& f : written.frames) names += (names.empty() ? "" : ", ") + f;
+    std::printf("  pictures in %s: %s (%.0f ms per %dx%d frame, %.0f ms CPU)%s%s\n", render_dir.c_str(), names.c_str(), written.render_ms,
+                render_size[0], render_size[1], written.render_cpu_ms, render::DropRecorder::gltf_available() ? ", and each as .glb" : "", written.note.empty() ? "" : ("; " + written.note).c_str());
+  }
+#endif
 
   JsonLine json;
   json.add("engine", c.engine).add("mesh", c.mesh_name).add("tets", r.tets).add("material", c.material_name).add("Gc", Gc);
