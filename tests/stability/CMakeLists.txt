@@ -19,3 +19,8 @@ if(TARGET fracture::openvdb)
   endif()
 endif()
 
+# In the engines (drop_scene: every engine built in): contact time against dt, budgets, stacks.
+if(TARGET drop_scene)
+  fracture_add_test_executable(fracture_tests_stability_engine test_engine_stability.cpp)
+  target_link_libraries(fracture_tests_stability_engine PRIVATE drop_scene)
+endif()

@@ -1,0 +1,285 @@
+// The stability suite in the engines (issue 8): FractureSystem on every engine built in, for the
+// cases that need a real engine: the contact time across engine steps, an impact far above the
+// budgets, and heavy bodies on light debris.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "drop.hpp"
+#include "embedded_mesh.hpp"
+#include "engine_scene.hpp"
+#include "fracture/mesh/io_obj.hpp"
+#include "fracture/mesh/tetrahedralize.hpp"
+
+namespace {
+
+// A 0.3 m glass spot as a tet mesh (meshed once), z up.
+const fracture::TetMesh<double>& small_spot() {
+  static const fracture::TetMesh<double> mesh = [] {
+    fracture::TriMesh<double> s = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
+    const Eigen::RowVector3d lo = s.vertices.colwise().minCoeff(), hi = s.vertices.colwise().maxCoeff();
+    s.vertices = (s.vertices.rowwise() - 0.5 * (lo + hi)) * (0.3 / (hi - lo).maxCoeff());
+    Eigen::Matrix3d y_up_to_z_up;
+    y_up_to_z_up << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+    s.vertices = s.vertices * y_up_to_z_up.transpose();
+    fracture::TetrahedralizeSettings t;
+    t.target_tets = 2500;
+    t.measure = false;
+    return fracture::tetrahedralize(s, t).value();
+  }();
+  return mesh;
+}
+
+fracture::BreakableDesc glass_body(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, int max_points = 32) {
+  fracture::BreakableDesc d;
+  d.mesh = small_spot();
+  d.material = fracture::materials::glass();
+  d.position = position;
+  d.linear_velocity = velocity;
+  d.fracture.max_points = max_points;
+  return d;
+}
+
+// The first fracture event of a body landing flat on the ground at `speed` from 0.05 m, at `dt`.
+struct FirstEvent {
+  bool found = false;
+  double contact_time = 0, strain_energy_uncapped = 0, impulse = 0;
+  int pieces = 0;
+};
+FirstEvent first_event(const std::string& engine, double dt, double speed) {
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  fracture::FractureSystemSettings settings;
+  settings.max_depth = 1;
+  fracture::FractureSystem system(scene->world(), settings);
+  const double lowest = small_spot().nodes.col(2).minCoeff();
+  fracture::BreakableDesc d = glass_body({0, 0, 0.05 - lowest}, {0, 0, -speed});
+  d.fracture.tensile_strength = 0;  // the energy decides: the case is about the load, not glass's strength (ODE's 240 Hz gap)
+  const auto id = system.add_body(d);
+  REQUIRE(id.ok());
+  FirstEvent out;
+  for (int k = 0; k < static_cast<int>(0.3 / dt) && !out.found; ++k) {
+    scene->step(dt);
+    for (const auto& e : system.update().events) {
+      out.found = true;
+      out.contact_time = e.contact_time;
+      out.strain_energy_uncapped = e.strain_energy_uncapped;
+      out.impulse = e.impulse.norm();
+      out.pieces = static_cast<int>(e.pieces.size());
+    }
+  }
+  return out;
+}
+
+// A World that strips the sibling groups: pieces of one fracture collide with each other from the
+// start (the naive insertion of debris).
+class NoSiblingGroups final : public fracture::World {
+ public:
+  explicit NoSiblingGroups(fracture::World& engine) : engine_(engine) {}
+  fracture::BodyId create_body(const fracture::RigidBodyDesc& d) override {
+    fracture::RigidBodyDesc copy = d;
+    copy.sibling_group = 0;
+    return engine_.create_body(copy);
+  }
+  void destroy_body(fracture::BodyId id) override { engine_.destroy_body(id); }
+  std::optional<fracture::BodyState> body_state(fracture::BodyId id) const override { return engine_.body_state(id); }
+  fracture::ContactEvents contact_events() const override { return engine_.contact_events(); }
+  void clear_contact_events() override { engine_.clear_contact_events(); }
+  Eigen::Vector3d gravity() const override { return engine_.gravity(); }
+  double step_size() const override { return engine_.step_size(); }
+
+ private:
+  fracture::World& engine_;
+};
+
+struct StackResult {
+  int pieces = 0;
+  double max_energy_ratio = 0;  ///< kinetic energy / (kinetic after the last fracture + potential energy lost since)
+  double heavy_mass = 0, light_mass = 0;  ///< the heavy box, the lightest piece (kg)
+  double max_speed = 0;                   ///< fastest body after the heavy box was released (m/s)
+};
+
+// A glass spot breaks on the ground from 3 m; 1.5 s later a 400 kg box (0.5 x 0.5 x 0.2 m) is
+// released just above the debris and settles on it for 2.5 s.
+StackResult heavy_on_light(const std::string& engine, bool sibling_groups, std::uint64_t seed) {
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  NoSiblingGroups naive(scene->world());
+  fracture::World& world = sibling_groups ? scene->world() : static_cast<fracture::World&>(naive);
+  fracture::FractureSystemSettings settings;
+  settings.max_depth = 2;
+  fracture::FractureSystem system(world, settings);
+  const double lowest = small_spot().nodes.col(2).minCoeff();
+  fracture::BreakableDesc d = glass_body({0, 0, 3.0 - lowest}, {0, 0, 0});
+  d.fracture.seed = seed;
+  d.fracture.tensile_strength = 0;  // the energy decides: plenty of small pieces
+  const auto id = system.add_body(d);
+  REQUIRE(id.ok());
+  std::set<fracture::BodyId> bodies{id.value()};
+  std::map<fracture::BodyId, double> radius;  // of each piece's nodes about its centre of mass (m)
+  radius[id.value()] = 0.3;
+  const double dt = 1.0 / 60, g = 9.81;
+  StackResult r;
+  auto energies = [&](double& kinetic, double& potential) {
+    kinetic = potential = 0;
+    for (const fracture::BodyId b : bodies)
+      if (auto s = world.body_state(b)) {
+        kinetic += fracture::kinetic_energy(*s);
+        potential += s->mass * g * s->position.z();
+      }
+  };
+  auto step = [&]() {
+    scene->step(dt);
+    const fracture::StepReport& report = system.update();
+    for (const auto& e : report.events) {
+      bodies.erase(e.parent);
+      for (size_t i = 0; i < e.pieces.size(); ++i) {
+        bodies.insert(e.pieces[i].id);
+        const auto& nodes = e.result->pieces[i].mesh.nodes;
+        radius[e.pieces[i].id] = (nodes.rowwise() - e.result->mass[i].center.transpose()).rowwise().norm().maxCoeff();
+      }
+    }
+    return !report.events.empty();
+  };
+  for (int k = 0; k < 90 + static_cast<int>(std::sqrt(2 * 3.0 / g) / dt); ++k) step();
+  r.pieces = static_cast<int>(bodies.size());
+  r.light_mass = 1e30;
+  double top = 0;
+  for (const fracture::BodyId b : bodies)
+    if (auto s = world.body_state(b)) {
+      r.light_mass = std::min(r.light_mass, s->mass);
+      top = std::max(top, s->position.z() + radius[b]);
+    }
+  // The heavy box, its bottom 2 cm above the highest piece's reach.
+  fracture::RigidBodyDesc box;
+  const double hx = 0.25, hy = 0.25, hz = 0.1;
+  std::vector<Eigen::Vector3d> corners;
+  for (int c = 0; c < 8; ++c) corners.emplace_back((c & 1 ? hx : -hx), (c & 2 ? hy : -hy), (c & 4 ? hz : -hz));
+  box.parts = {corners};
+  box.mass = 400;
+  box.principal_inertia = box.mass / 3 * Eigen::Vector3d(hy * hy + hz * hz, hx * hx + hz * hz, hx * hx + hy * hy);
+  box.position = Eigen::Vector3d(0, 0, top + 0.02 + hz);
+  const fracture::BodyId heavy = world.create_body(box);
+  REQUIRE(heavy.valid());
+  r.heavy_mass = box.mass;
+  bodies.insert(heavy);
+  double k_ref = 0, p_ref = 0;
+  energies(k_ref, p_ref);
+  for (int k = 0; k < 150; ++k) {
+    if (step()) {
+      energies(k_ref, p_ref);  // fracture legitimately adds E_S - E_F: the reference restarts
+      continue;
+    }
+    double kin = 0, pot = 0;
+    energies(kin, pot);
+    const double allowed = k_ref + (p_ref - pot);
+    if (allowed > 1e-3) r.max_energy_ratio = std::max(r.max_energy_ratio, kin / allowed);
+    for (const fracture::BodyId b : bodies)
+      if (auto s = world.body_state(b)) r.max_speed = std::max(r.max_speed, s->linear_velocity.norm());
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("Stability: in the engines, an impulse over the step would change the load 16x from 60 to 240 Hz - the Hertz contact time "
+          "does not",
+          "[stability][contact_time][engine]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  const FirstEvent coarse = first_event(engine, 1.0 / 60, 6.3), fine = first_event(engine, 1.0 / 240, 6.3);
+  REQUIRE(coarse.found);
+  REQUIRE(fine.found);
+  // What J / dt would have given, from the impulses the engine reported (E_S ~ F^2, linear solve).
+  const double naive_ratio = std::pow((fine.impulse / (1.0 / 240)) / (coarse.impulse / (1.0 / 60)), 2);
+  std::printf("%s: 60 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | 240 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | J/dt "
+              "would scale E_S by %.1f\n",
+              engine.c_str(), coarse.impulse, coarse.contact_time, coarse.strain_energy_uncapped, coarse.pieces, fine.impulse,
+              fine.contact_time, fine.strain_energy_uncapped, fine.pieces, naive_ratio);
+  CHECK(naive_ratio > 8);  // the naive force: an order of magnitude more energy at 240 Hz
+  // The library: the contact time is the same at both steps; the energy moves much less than the
+  // naive one would (what remains is the engine's contacts: ODE spreads a landing over several
+  // 240 Hz steps, and the load keeps the contact points of the strongest step).
+  CHECK(fine.contact_time == Approx(coarse.contact_time).epsilon(0.15));
+  const double ratio = fine.strain_energy_uncapped / coarse.strain_energy_uncapped;
+  CHECK(ratio < 3.0);
+  CHECK(ratio > 1.0 / 3);
+  CHECK(std::abs(std::log(ratio)) < 0.5 * std::log(naive_ratio));
+}
+
+TEST_CASE("Stability: an impact far above the budgets in the engines - budgets reached and reported, work bounded", "[stability][budget][engine]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  fracture::FractureSystemSettings settings;
+  settings.max_pieces_per_event = 24;
+  settings.max_debris = 60;
+  settings.max_depth = 3;
+  settings.min_breakable_size = 0.02;
+  fracture::FractureSystem system(scene->world(), settings);
+  const double lowest = small_spot().nodes.col(2).minCoeff();
+  // 80 m/s: about forty times the kinetic energy of the conformance suite's 2 m drop; weak glass.
+  fracture::BreakableDesc d = glass_body({0, 0, 0.3 - lowest}, {0, 0, -80}, 4096);
+  d.material.toughness = 0.5;
+  const auto id = system.add_body(d);
+  REQUIRE(id.ok());
+  std::set<std::string> budgets;
+  int events = 0, max_events_in_step = 0, max_pieces_in_event = 0, points = 0;
+  bool points_budget = false;
+  for (int k = 0; k < 240; ++k) {
+    scene->step(1.0 / 240);
+    const fracture::StepReport& r = system.update();
+    for (const auto& b : r.budgets) budgets.insert(b.substr(0, b.find(':')));
+    events += static_cast<int>(r.events.size());
+    max_events_in_step = std::max(max_events_in_step, static_cast<int>(r.events.size()));
+    for (const auto& e : r.events) {
+      max_pieces_in_event = std::max(max_pieces_in_event, static_cast<int>(e.pieces.size()));
+      points = std::max(points, e.points);
+      points_budget = points_budget || e.points_budget_reached;
+    }
+  }
+  std::string list;
+  for (const auto& b : budgets) list += b + "; ";
+  std::printf("%s: 80 m/s impact: %d events (at most %d in a step), at most %d pieces and %d points per event, %d live debris; budgets "
+              "reported: %s\n",
+              engine.c_str(), events, max_events_in_step, max_pieces_in_event, points, system.debris_count(), list.c_str());
+  CHECK(events >= 1);
+  CHECK(points_budget);
+  CHECK(budgets.count("pieces per event") == 1);
+  CHECK(budgets.count("debris") == 1);
+  CHECK(max_pieces_in_event <= 24);
+  CHECK(points <= 24);
+  CHECK(max_events_in_step <= settings.max_events_per_step);
+  CHECK(system.debris_count() <= 60);
+}
+
+TEST_CASE("Stability: heavy bodies on light debris in the engines - no explosion", "[stability][stack][engine]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  double worst = 0, naive_worst = 0, worst_speed = 0, naive_speed = 0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const StackResult r = heavy_on_light(engine, true, seed);
+    const StackResult n = heavy_on_light(engine, false, seed);
+    std::printf("%s seed %llu: %d pieces (lightest %.3g kg) under a %.0f kg box: max energy ratio %.4f, fastest %.2f m/s | without sibling "
+                "groups: %d pieces, ratio %.4f, fastest %.2f m/s\n",
+                engine.c_str(), static_cast<unsigned long long>(seed), r.pieces, r.light_mass, r.heavy_mass, r.max_energy_ratio, r.max_speed,
+                n.pieces, n.max_energy_ratio, n.max_speed);
+    CHECK(r.pieces >= 5);
+    CHECK(r.heavy_mass / r.light_mass > 100);
+    worst = std::max(worst, r.max_energy_ratio);
+    naive_worst = std::max(naive_worst, n.max_energy_ratio);
+    worst_speed = std::max(worst_speed, r.max_speed);
+    naive_speed = std::max(naive_speed, n.max_speed);
+  }
+  std::printf("%s: worst energy ratio %.4f with sibling groups, %.4f without\n", engine.c_str(), worst, naive_worst);
+  CHECK(worst <= 1.01);
+  // The naive insertion (siblings collide from the start, overlapping along their crack faces):
+  // Bullet's penetration recovery pushes them apart with energy from nowhere. ODE's soft contacts
+  // absorb it in this scene: reported, not asserted.
+  if (engine == "bullet")
+    CHECK(naive_worst > 1.01);
+  else if (naive_worst <= 1.01)
+    WARN(engine << ": without sibling groups the worst energy ratio is " << naive_worst << " (no explosion in this scene)");
+}
