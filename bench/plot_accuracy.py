@@ -243,7 +243,7 @@ def chart_pieces(pieces, charts, machine):
     ax.set_xlabel("tets")
     n = len(next(iter(next(iter(groups.values())).values())))
     gc = float(pieces[0]["Gc"])
-    ax.set_ylabel(f"pieces (1: did not break; median, bars min-max, boxes quartiles over {n} seeds)", fontsize=9)
+    ax.set_ylabel("pieces (median; bars min-max, boxes quartiles; 1 = no break)")
     ax.set_title(f"Is the fracture mesh-independent? The same impact (spot, 1 m side drop) on each mesh,\n"
                  f"Gc {gc:g} J/m², {pieces[0].get('material', 'porcelain')}, {n} seeds per mesh", fontsize=10)
     ax.grid(True, which="both", alpha=0.25)
