@@ -198,3 +198,11 @@ if(TARGET drop_benchmark)
     drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"b9e3313595e91cf1\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference)
   endif()
 endif()
+
+# The README's examples build, run, and break their glass cow.
+foreach(example hello_bullet hello_ode)
+  if(TARGET ${example})
+    add_test(NAME example:${example} COMMAND ${example})
+    set_tests_properties(example:${example} PROPERTIES PASS_REGULAR_EXPRESSION "broke into [0-9]+ pieces" TIMEOUT 600)
+  endif()
+endforeach()
