@@ -195,7 +195,7 @@ if(TARGET drop_benchmark)
     endif()
     add_test(NAME drop:pictures COMMAND drop_pictures_tests --warn NoTests)
     set_tests_properties(drop:pictures PROPERTIES FIXTURES_REQUIRED drop_render)
-    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"b9e3313595e91cf1\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference)
+    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"b9e3313595e91cf1\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference --render-size 320 180)
   endif()
 endif()
 

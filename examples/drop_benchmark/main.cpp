@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
   std::string render_dir;
   std::vector<int> render_size{1280, 720};
   app.add_option("--render", render_dir,
-                 "Write pictures of the drop into this directory: before.png, after_050/200/500.png (ms after the first fracture), "
-                 "exploded.png (crack faces orange), and each scene as .glb");
+                 "Write pictures of the drop into this directory: before.png (just before the first fracture), after_050/200/500.png "
+                 "(ms after it), exploded.png (its pieces pushed apart; crack faces orange), overview.png (2 x 2), each scene as .glb");
   app.add_option("--render-size", render_size, "Width and height of the pictures (pixels)")->expected(2);
   try {
     app.parse(argc, argv);

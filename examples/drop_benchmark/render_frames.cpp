@@ -204,7 +204,7 @@ WrittenFrames DropRecorder::write(const std::string& dir) const {
     std::vector<Eigen::Vector3d> points;
     double kept = 0;
     for (const auto& [d, i] : near) {
-      if (kept > 0.97 * volume) break;
+      if (volume > 0 && kept > 0.97 * volume) break;  // (open surfaces have no volume: all kept)
       kept += i->mesh->volume;
       add_points(*i, points);
     }
@@ -246,9 +246,8 @@ WrittenFrames DropRecorder::write(const std::string& dir) const {
 #endif
   }
   // overview.png: before, the first and the last after frame, exploded, in a 2 x 2 grid.
-  if (pictures.size() >= 3) {
-    std::vector<const Image*> panels{&pictures.front(), &pictures[1], &pictures[pictures.size() - 2], &pictures.back()};
-    if (pictures.size() == 3) panels = {&pictures[0], &pictures[1], &pictures[2], &pictures[2]};
+  if (pictures.size() >= 4) {
+    const std::vector<const Image*> panels{&pictures.front(), &pictures[1], &pictures[pictures.size() - 2], &pictures.back()};
     Image sheet;
     sheet.width = image.width;
     sheet.height = image.height;
