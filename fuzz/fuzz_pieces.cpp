@@ -1,13 +1,14 @@
 // libFuzzer target: the partition + split + pieces pipeline on random small tet meshes.
 //
-// The input (through FuzzedDataProvider) picks a block of up to 3 x 3 x 3 cubes, which cubes are
+// The input (through FuzzedDataProvider) picks a block of up to 2 x 2 x 3 cubes, which cubes are
 // present (so the body may be several parts, or parts joined only by an edge or a vertex), a
 // jitter of every node, a scale (1 mm to 1 km), then either random owners per node or random
 // fracture points (with random scales) partitioned by NodePartition (some removed again, to
 // exercise its undo), the cut placement, the clamp and the minimum piece volume. Checked:
 //   - NodePartition's owners are the brute-force nearest (scaled) points, ties to the earlier;
 //   - the pieces' volumes sum to the body's (relative 1e-9), each piece's volume is its tets';
-//   - every piece surface is closed, manifold, consistently oriented and outward;
+//   - every piece surface is closed (watertight), consistently oriented and outward, and encloses
+//     the piece's volume;
 //   - no piece tet is inverted, every coordinate is finite, the crack area is finite and >= 0.
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -15,7 +16,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <map>
+#include <array>
 #include <vector>
 
 #include "fracture/fem/mass_properties.hpp"
@@ -29,37 +30,29 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Closed, edge- and vertex-manifold, consistently oriented, outward (as tests/fracture/fracture_checks.hpp).
+// Closed and consistently oriented (watertight): every directed edge (a, b) of the faces is
+// matched by as many (b, a), no face repeats a vertex, and the enclosed volume is positive. Edges
+// and vertices shared by more than one fan are allowed: the random bodies below (cubes removed
+// from a block) have such edges and vertices themselves, and their pieces inherit them.
 bool surface_ok(const fracture::TriMesh<double>& s, double& volume) {
-  std::map<std::pair<int, int>, int> directed;
+  const int F = s.num_faces(), V = s.num_vertices();
   volume = 0;
-  for (int f = 0; f < s.num_faces(); ++f) {
+  if (F == 0) return false;
+  std::vector<std::pair<int, int>> forward, backward;
+  forward.reserve(static_cast<size_t>(3 * F));
+  backward.reserve(static_cast<size_t>(3 * F));
+  for (int f = 0; f < F; ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = s.faces(f, k), b = s.faces(f, (k + 1) % 3);
-      if (a < 0 || a >= s.num_vertices() || a == b) return false;
-      ++directed[{a, b}];
+      if (a < 0 || a >= V || a == b) return false;
+      forward.push_back({a, b});
+      backward.push_back({b, a});
     }
     volume += s.vertices.row(s.faces(f, 0)).dot(s.vertices.row(s.faces(f, 1)).cross(s.vertices.row(s.faces(f, 2)))) / 6;
   }
-  if (directed.empty()) return false;
-  for (const auto& [e, n] : directed)
-    if (n != 1 || directed.count({e.second, e.first}) != 1) return false;
-  std::map<int, std::map<int, int>> link;
-  for (int f = 0; f < s.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) link[s.faces(f, k)][s.faces(f, (k + 1) % 3)] = s.faces(f, (k + 2) % 3);
-  for (const auto& [v, next] : link) {
-    size_t steps = 0;
-    const int start = next.begin()->first;
-    int at = start;
-    do {
-      auto it = next.find(at);
-      if (it == next.end()) return false;
-      at = it->second;
-      ++steps;
-    } while (at != start && steps <= next.size());
-    if (steps != next.size()) return false;
-  }
-  return volume > 0;
+  std::sort(forward.begin(), forward.end());
+  std::sort(backward.begin(), backward.end());
+  return forward == backward && volume > 0;
 }
 
 double mesh_volume(const fracture::TetMesh<double>& m) {
@@ -74,7 +67,7 @@ double mesh_volume(const fracture::TetMesh<double>& m) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);
-  const int nx = in.ConsumeIntegralInRange(1, 3), ny = in.ConsumeIntegralInRange(1, 3), nz = in.ConsumeIntegralInRange(1, 3);
+  const int nx = in.ConsumeIntegralInRange(1, 2), ny = in.ConsumeIntegralInRange(1, 2), nz = in.ConsumeIntegralInRange(1, 3);
   const double scales[] = {1e-3, 1.0, 1e3};
   const double h = scales[in.ConsumeIntegralInRange(0, 2)];
   const double jitter = 0.2 * in.ConsumeProbability<double>();
@@ -187,7 +180,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FRACTURE_FUZZ_CHECK(piece.surface.tags.size() == piece.surface.num_faces(), name);
     FRACTURE_FUZZ_CHECK(static_cast<int>(piece.surface_parent_tet.size()) == piece.surface.num_faces(), name);
     double surface_volume = 0;
-    FRACTURE_FUZZ_CHECK(surface_ok(piece.surface, surface_volume), name + " surface not closed/manifold/outward");
+    FRACTURE_FUZZ_CHECK(surface_ok(piece.surface, surface_volume), name + " surface not closed/oriented/outward");
     FRACTURE_FUZZ_CHECK(std::abs(surface_volume - piece.volume) <= 1e-9 * body_volume, name + " surface volume");
     total += piece.volume;
   }

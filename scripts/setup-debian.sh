@@ -10,6 +10,7 @@ packages=(
   libtinyobjloader-dev libnanoflann-dev libcli11-dev libstb-dev libtinygltf-dev
   libbullet-dev libode-dev catch2 voro++-dev
   python3-matplotlib
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,7 +1,42 @@
 #!/usr/bin/env bash
-# Every test: set up, build, run the whole CTest suite (unit, physics, install test).
+# Every test: set up, build, run the whole CTest suite (unit, physics, install test) in Release;
+# then the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan); then
+# each libFuzzer target of fuzz/ briefly (scripts/fuzz.sh, build-fuzz).
+#   FRACTURE_TEST_SANITIZE=0 / FRACTURE_TEST_FUZZ=0 skip the second and third parts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+jobs="$(nproc)"
+stamp() { date +%s; }
+t0=$(stamp)
+
+# 1. Release.
 bash scripts/build.sh
-cd build
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1200
+(cd build && ctest --output-on-failure --parallel "$jobs" --timeout 1200)
+t1=$(stamp)
+echo "test.sh: Release build + suite: $((t1 - t0)) s"
+
+# 2. ASan + UBSan: the whole suite, both engine adapters included. -O1 keeps it fast enough;
+# NDEBUG as in Release (the behaviour under test is the Release one). Any UB aborts
+# (-fno-sanitize-recover=undefined); leaks fail the test that made them (LeakSanitizer, on by
+# default with ASan on x86_64 Linux). install_consumer is left out: it builds a consumer project
+# against the installed package with the consumer's own (unsanitized) flags, which cannot link
+# the sanitized adapter libraries; the Release run above covers it.
+if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON -DFRACTURE_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan --parallel "$jobs"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
+  (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 -E '^install_consumer$')
+  t2=$(stamp)
+  echo "test.sh: sanitizer build + suite: $((t2 - t1)) s"
+fi
+
+# 3. Fuzzing: each target about 10 s from its seed corpus (about a minute in all).
+if [ "${FRACTURE_TEST_FUZZ:-1}" != 0 ]; then
+  t2=$(stamp)
+  bash scripts/fuzz.sh "${FRACTURE_TEST_FUZZ_SECONDS:-10}"
+  echo "test.sh: fuzz build + runs: $(($(stamp) - t2)) s"
+fi
+echo "test.sh: all passed in $(($(stamp) - t0)) s"

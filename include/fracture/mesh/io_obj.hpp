@@ -25,7 +25,12 @@ inline constexpr const char* kObjCrackGroup = "crack";
 /// Checks what tinyobjloader would hide or act on unchecked: coordinates it cannot parse (it
 /// reads "nan" as 0), NaN/Inf values, and face indices outside the vertex list (it skips such
 /// polygons silently or keeps out-of-range triangles). Gives line numbers.
-inline Status scan_obj(const std::string& path, const std::string& text) {
+///
+/// `used` receives the only part tinyobjloader is given: the v (x y z), f (vertex indices) and
+/// g/o lines, every other line blank so line numbers are kept. The rest (vt, vn, vw, l, p,
+/// materials, ...) is ignored anyway, and tinyobjloader's parsers of those lines have undefined
+/// behaviour on hostile input (fuzz_obj: `vw 0 1e40` converts an out-of-range double to int).
+inline Status scan_obj(const std::string& path, const std::string& text, std::string* used = nullptr) {
   TextCursor cursor(text, '#');
   std::vector<std::string_view> tok;
   long long vertices = 0;
@@ -40,8 +45,20 @@ inline Status scan_obj(const std::string& path, const std::string& text) {
   auto note_bad = [&](const Reference& ref) {
     if (bad++ == 0 || ref.line < first_bad.line) first_bad = ref;
   };
+  int lines_out = 0;
+  auto keep = [&](std::string_view keyword, const std::vector<std::string_view>& parts) {
+    if (!used) return;
+    while (lines_out < cursor.line() - 1) used->push_back('\n'), ++lines_out;  // blank lines up to this one
+    used->append(keyword);
+    for (std::string_view p : parts) used->append(" ").append(p);
+    used->push_back('\n');
+    ++lines_out;
+  };
+  std::vector<std::string_view> parts;
   while (cursor.next_line(tok)) {
-    if (tok[0] == "v") {
+    if (tok[0] == "g" || tok[0] == "o") {
+      keep(tok[0], std::vector<std::string_view>(tok.begin() + 1, tok.end()));
+    } else if (tok[0] == "v") {
       if (tok.size() < 4) return parse_error(path, cursor.line(), "vertex with fewer than 3 coordinates");
       for (size_t k = 1; k < 4; ++k) {
         double x = 0;
@@ -53,18 +70,22 @@ inline Status scan_obj(const std::string& path, const std::string& text) {
           break;
         }
       }
+      keep("v", {tok[1], tok[2], tok[3]});
       ++vertices;
     } else if (tok[0] == "f") {
       if (tok.size() < 4) return parse_error(path, cursor.line(), "face with fewer than 3 vertices");
+      parts.clear();
       for (size_t k = 1; k < tok.size(); ++k) {
         long long index = 0;
         const std::string_view v = tok[k].substr(0, tok[k].find('/'));
+        parts.push_back(v);
         if (!parse_int(v, index))
           return parse_error(path, cursor.line(), "cannot parse face vertex '" + std::string(tok[k]) + "'");
         if (index == 0) return parse_error(path, cursor.line(), "face vertex index 0 (OBJ indices start at 1)");
         if (index < 0 && vertices + index < 0) note_bad({cursor.line(), index});
         if (index > vertices) forward.push_back({cursor.line(), index});
       }
+      keep("f", parts);
     }
   }
   for (const Reference& ref : forward)
@@ -82,13 +103,14 @@ inline Status scan_obj(const std::string& path, const std::string& text) {
 }
 
 inline Result<TriMesh<double>> parse_obj_impl(const std::string& path, const std::string& text) {
-  if (Status s = scan_obj(path, text); !s) return s.error();
+  std::string used;
+  if (Status s = scan_obj(path, text, &used); !s) return s.error();
 
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
-  std::istringstream in(text);
+  std::istringstream in(used);
   // No material reader: mtllib lines are ignored. Polygons are triangulated.
   if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr, true, false)) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();

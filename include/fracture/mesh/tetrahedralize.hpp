@@ -73,23 +73,39 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
   const TriMesh<Scalar>& surface = prepared.value();
   r.surface_volume = static_cast<double>(r.surface.volume);
 
-  const Vec3 lo = surface.vertices.colwise().minCoeff().transpose(), hi = surface.vertices.colwise().maxCoeff().transpose();
-  const double min_extent = static_cast<double>((hi - lo).minCoeff());
+  // Scale-free meshing: a body far from metre size (diagonal below 2^-5 m or above 2^14 m) is
+  // meshed scaled by a power of two, which is exact in binary floating point, and the nodes are
+  // scaled back. Without it OpenVDB refuses the voxels of sub-millimetre bodies (a transform with
+  // |det| < 3e-15, voxels below 1.4e-5 m: "Non-zero scale values required"). Bodies in between
+  // are meshed as they are (unit = 1), so their meshes do not change.
+  const double diagonal = static_cast<double>((surface.vertices.colwise().maxCoeff() - surface.vertices.colwise().minCoeff()).norm());
+  const int exponent = diagonal < std::ldexp(1.0, -5) || diagonal > std::ldexp(1.0, 14) ? -std::ilogb(diagonal) : 0;
+  const double unit = std::ldexp(1.0, exponent);  // lattice and distance lengths per metre
+  TriMesh<Scalar> scaled;
+  if (exponent != 0) {
+    scaled = surface;
+    scaled.vertices *= static_cast<Scalar>(unit);
+  }
+  const TriMesh<Scalar>& work = exponent != 0 ? scaled : surface;
+
+  const Vec3 lo = work.vertices.colwise().minCoeff().transpose(), hi = work.vertices.colwise().maxCoeff().transpose();
+  const double min_extent = static_cast<double>((hi - lo).minCoeff()) / unit;
   // A BCC lattice holds 12 tets per cube inside the body; the first guess ignores the extra
   // tets of the boundary stencils, later passes correct for them.
-  double h = by_cell ? settings.cell_size : std::cbrt(12.0 * r.surface_volume / settings.target_tets);
+  double h = by_cell ? settings.cell_size : std::cbrt(12.0 * r.surface_volume / settings.target_tets);  // (m)
 
   TetMesh<Scalar> mesh;
   for (int pass = 1; pass <= 4; ++pass) {
     r.passes = pass;
     // Two cells of margin keep the outer lattice layer outside the narrow band. The origin is
     // a multiple of h so that lattice nodes coincide with voxel centres of the h/2 grid.
+    const double hw = h * unit;  // the cell in the lattice's (scaled) lengths
     BccLattice<Scalar> lattice;
-    lattice.cell = static_cast<Scalar>(h);
+    lattice.cell = static_cast<Scalar>(hw);
     for (int a = 0; a < 3; ++a) {
-      const double first = std::floor(static_cast<double>(lo(a)) / h) - 2;
-      lattice.origin(a) = static_cast<Scalar>(first * h);
-      lattice.cells(a) = static_cast<int>(std::ceil(static_cast<double>(hi(a)) / h) + 2 - first);
+      const double first = std::floor(static_cast<double>(lo(a)) / hw) - 2;
+      lattice.origin(a) = static_cast<Scalar>(first * hw);
+      lattice.cells(a) = static_cast<int>(std::ceil(static_cast<double>(hi(a)) / hw) + 2 - first);
     }
     const long long points = 2LL * (lattice.cells.x() + 1LL) * (lattice.cells.y() + 1LL) * (lattice.cells.z() + 1LL);
     if (points > settings.max_lattice_points)
@@ -97,7 +113,7 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
                                                   " lattice nodes (limit " + std::to_string(settings.max_lattice_points) + ")"};
 
     t0 = Clock::now();
-    Result<OpenVdbSignedDistance> sdf = OpenVdbSignedDistance::build(surface, h / 2, 3.0);
+    Result<OpenVdbSignedDistance> sdf = OpenVdbSignedDistance::build(work, hw / 2, 3.0);
     r.ms_distance += detail::elapsed_ms(t0);
     if (!sdf) return sdf.error();
     r.distance_grid_bytes = sdf->memory_bytes();
@@ -113,6 +129,7 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
     if (std::abs(ratio - 1) <= 0.1) break;
     h *= std::cbrt(ratio);
   }
+  if (exponent != 0) mesh.nodes /= static_cast<Scalar>(unit);  // exact: back to metres
   if (mesh.num_tets() == 0)
     return Error{ErrorCode::TooSmall, source + ": nothing left to mesh at cell size " + std::to_string(h) +
                                           " m; the body's smallest extent is " + std::to_string(min_extent) +
