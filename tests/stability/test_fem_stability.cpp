@@ -50,7 +50,7 @@ std::vector<double> sorted_volumes(const FractureResult<double>& r) {
 
 }  // namespace
 
-TEST_CASE("Stability: linear FEM under large rotation - spurious energy and spurious fracture; corotational is invariant",
+TEST_CASE("Stability: linear FEM under large rotation - spurious energy and fracture, while corotational is invariant",
           "[stability][corotational]") {
   // A soft 1 x 0.6 x 0.5 m block (2 MPa: the impact strains reach ~1e-3, so the linear model is
   // exact in the rest frame) hit on its top face, then the same impact on the block rotated by
