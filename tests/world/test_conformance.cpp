@@ -32,9 +32,11 @@ drop::DropConfig glass_drop(const std::string& engine, double height, std::uint6
 // Known gaps of an adapter, each open in the tracker: the check is reported (WARN), not asserted,
 // for that engine only. Keep this list short and remove an entry as soon as its case passes.
 const char* known_gap(const std::string& engine, const std::string& check) {
-  if (engine == "ode" && check == "dt")
-    return "ODE at 240 Hz: the impact's peak principal stress stays below glass's strength (measured 30 vs 45 MPa; "
-           "43 pieces at 60 Hz); open in issue 6";
+  if (engine == "ode" && check == "dt at 2 m")
+    return "ODE at 240 Hz: 2 m is at glass's strength for this body, and ODE spreads the same impulse (58.7 against 57.4 N s "
+           "in Bullet) over all four feet in the first step (largest contact 25 N s; Bullet 32, ODE at 60 Hz 37), so the peak "
+           "stress is 30.5 MPa < 45 MPa and the body does not break; how a rigid body's impulse is shared by simultaneous contacts "
+           "is the engine's choice (statically indeterminate). From 3 m the counts agree (asserted below)";
   return nullptr;
 }
 
@@ -88,13 +90,14 @@ TEST_CASE("Conformance: mass and momentum across the swap and no energy from the
 
 TEST_CASE("Conformance: the piece count does not depend on the engine's time step", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
-  INFO(engine);
+  const double height = GENERATE(2.0, 3.0);
+  INFO(engine << ", drop from " << height << " m");
   auto median_pieces = [&](double dt) {
     std::vector<double> pieces;
-    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      drop::DropConfig c = glass_drop(engine, 2.0, seed);
+    for (std::uint64_t seed = 1; seed <= (height == 2.0 ? 10u : 5u); ++seed) {
+      drop::DropConfig c = glass_drop(engine, height, seed);
       c.dt = dt;
-      c.seconds = 0.8;  // the first impact and its events
+      c.seconds = 0.8 + (height - 2.0) * 0.15;  // the first impact and its events
       c.tune = [](fracture::FractureSystemSettings& s) { s.max_depth = 1; };  // the first fracture only
       const drop::DropResult r = drop::run_drop(c);
       REQUIRE(r.error.empty());
@@ -105,7 +108,7 @@ TEST_CASE("Conformance: the piece count does not depend on the engine's time ste
   const double coarse = median_pieces(1.0 / 60), fine = median_pieces(1.0 / 240);
   INFO("median pieces at 60 Hz: " << coarse << ", at 240 Hz: " << fine);
   CHECK(coarse > 1);
-  if (const char* gap = known_gap(engine, "dt")) {
+  if (const char* gap = known_gap(engine, height == 2.0 ? "dt at 2 m" : "dt")) {
     WARN("known gap, not asserted: " << gap << " (measured now: " << coarse << " vs " << fine << ")");
   } else {
     CHECK(std::abs(coarse - fine) <= 0.25 * std::max(coarse, fine));
