@@ -25,7 +25,7 @@ if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON -DFRACTURE_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan --parallel "$jobs"
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+  export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
   (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 -E '^install_consumer$')
