@@ -15,7 +15,8 @@
 #   OPENBLAS_NUM_THREADS=1 bench_accuracy --hertz --prefix bench/results/accuracy   (~12 min on 2 shared cores)
 #   bench_fracture --runs 5 --csv bench/results/fracture_event.csv  (a few minutes: the naive loop)
 #   bench_failures --out bench/results                              (when built)
-#   drop_benchmark --sweep height 1-10 m x 5 seeds, --sweep toughness 8-150 J/m^2 at 5, 8, 12 m x 3 seeds (Bullet)
+#   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
+#     3 seeds each, both engines, first fracture only (about an hour on 2 shared cores)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
 set -euo pipefail
 
@@ -72,12 +73,13 @@ if [[ $rerun == 1 ]]; then
   fi
   drop=$(find "$build" -name drop_benchmark -type f -perm -u+x 2>/dev/null | head -1)
   if [[ -n "$drop" ]]; then
-    echo "== drop_benchmark sweeps (Bullet)"
-    "$drop" --engine bullet --sweep height --from 1 --to 10 --steps 10 --repeat 5 --jobs 2 \
-      --csv "$results/drop_height_bullet.csv" > "$results/drop_height_bullet.txt"
+    echo "== drop_benchmark sweeps (both engines, first fracture only)"
+    common=(--engine both --max-depth 1 --max-pieces 1024 --tets 3000 --seconds 1.8 --repeat 3 --jobs 2)
+    "$drop" --sweep height --from 1 --to 10 --steps 10 --Gc 300 "${common[@]}" \
+      --csv "$results/drop_height.csv" > "$results/drop_height.txt"
     for h in 5 8 12; do
-      "$drop" --engine bullet --height "$h" --sweep toughness --from 8 --to 150 --steps 7 --repeat 3 --jobs 2 \
-        --csv "$results/drop_toughness_${h}m_bullet.csv" > "$results/drop_toughness_${h}m_bullet.txt"
+      "$drop" --sweep toughness --from 8 --to 2000 --steps 8 --height "$h" "${common[@]}" \
+        --csv "$results/drop_toughness_${h}m.csv" > "$results/drop_toughness_${h}m.txt"
     done
   fi
 fi

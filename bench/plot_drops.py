@@ -48,7 +48,7 @@ def main():
     os.makedirs(charts, exist_ok=True)
     every = []
 
-    height = [r for p in sorted(glob.glob(os.path.join(results, "drop_height_*.csv"))) for r in rows(p)]
+    height = [r for p in sorted(glob.glob(os.path.join(results, "drop_height*.csv"))) for r in rows(p)]
     every += height
     if height:
         fig, ax = plt.subplots(figsize=(6, 4))
@@ -61,7 +61,7 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(charts, "pieces_vs_height.png"), dpi=120)
 
-    tough = sorted(glob.glob(os.path.join(results, "drop_toughness_*m_*.csv")))
+    tough = sorted(glob.glob(os.path.join(results, "drop_toughness_*m*.csv")))
     if tough:
         fig, ax = plt.subplots(figsize=(6, 4))
         for path in tough:
