@@ -8,6 +8,8 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <thread>
+#include <vector>
 
 using fracture::BodyId;
 using fracture::BodyState;
@@ -609,4 +611,32 @@ TEST_CASE("ode a block of 48 boxes is stepped with QuickStep and carries its wei
   CHECK(worst < 1e-3);
   for (const auto& [id, at] : boxes) CHECK((state(*w, id).position - at).norm() < 1e-3);
   CHECK(w->lcp_fallbacks() == 0);
+}
+
+TEST_CASE("ode two default worlds stepped at once in two threads each give the one-thread result", "[ode]") {
+  // Without a threading implementation of its own, ODE steps every world with one process-wide
+  // job list, one job per island: two threads stepping many islands at once corrupt it and ODE
+  // aborts the process (ReleaseAJob's assertion; seen in drop_benchmark --jobs 2, and in one
+  // run of three of 300 separate boxes in plain ODE).
+  auto settle = [] {
+    auto w = OdeWorld::make_default();
+    w->add_ground_plane();
+    std::vector<BodyId> ids;
+    for (int k = 0; k < 300; ++k)  // 300 islands: boxes 0.5 m apart, dropped from up to 0.3 cm
+      ids.push_back(w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0.5 * (k % 20), 0.5 * (k / 20), 0.1 + 0.0005 * (k % 7)})));
+    for (int i = 0; i < 240; ++i) w->step(kDt);
+    std::vector<double> z;
+    for (BodyId id : ids) z.push_back(state(*w, id).position.z());
+    return z;
+  };
+  const std::vector<double> alone = settle();
+  for (int round = 0; round < 3; ++round) {
+    std::vector<double> first, second;
+    std::thread a([&] { first = settle(); }), b([&] { second = settle(); });
+    a.join();
+    b.join();
+    CHECK(first == alone);  // ODE is deterministic: bit-identical when nothing is shared
+    CHECK(second == alone);
+  }
+  CHECK(alone.front() == Approx(0.1).margin(2e-3));  // resting on the ground
 }

@@ -23,6 +23,19 @@ void acquire_ode() {
   dAllocateODEDataForThread(dAllocateMaskAll);  // collision data for this thread; idempotent
 }
 
+// ODE's solvers use process-wide state: dWorldQuickStep reorders its constraints with one random
+// generator (dRandInt), and the LCP failure of dWorldStep is only seen through the one message
+// handler. Adapter steps therefore run under one lock (worlds in different threads step one at a
+// time; collision still runs in parallel), and each QuickStep starts from the same seed, so the
+// same world state gives the same step whatever ran before it.
+std::mutex g_solver_mutex;
+
+void quick_step(dWorldID world, double dt, int iterations) {
+  dRandSetSeed(0);
+  dWorldSetQuickStepNumIterations(world, std::max(1, iterations));
+  dWorldQuickStep(world, dt);
+}
+
 void release_ode() {
   std::lock_guard<std::mutex> lock(g_ode_mutex);
   if (--g_ode_users == 0) dCloseODE();
@@ -91,7 +104,13 @@ std::unique_ptr<OdeWorld> OdeWorld::make_default(const Eigen::Vector3d& gravity)
   dWorldSetCFM(world, kDefaultCfm);
   dWorldSetContactMaxCorrectingVel(world, kDefaultMaxCorrectingVelocity);
   dWorldSetContactSurfaceLayer(world, 0);
+  // A stepping implementation of its own: without one ODE steps every world with one process-wide
+  // self-threaded job list, and two worlds stepped at once in two threads abort in ReleaseAJob
+  // (seen with drop_benchmark --jobs 2).
+  dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
   std::unique_ptr<OdeWorld> result(new OdeWorld(world, dHashSpaceCreate(nullptr), nullptr, true));
+  result->threading_ = threading;
   release_ode();
   return result;
 }
@@ -104,6 +123,7 @@ OdeWorld::~OdeWorld() {
   if (owns_world_) {
     dSpaceDestroy(space_);
     dWorldDestroy(world_);
+    if (threading_) dThreadingFreeImplementation(threading_);
   }
   release_ode();
 }
@@ -432,18 +452,19 @@ void OdeWorld::collide_space(dSpaceID space) {
 void OdeWorld::step(double dt) {
   if (!(std::isfinite(dt) && dt > 0)) return;
   collide_space(space_);
-  if (joints_this_step_ <= solver_.max_dantzig_contacts) {
-    dantzig_step(dt);
-  } else {
-    dWorldSetQuickStepNumIterations(world_, std::max(1, solver_.quick_step_iterations));
-    dWorldQuickStep(world_, dt);
+  {
+    std::lock_guard<std::mutex> lock(g_solver_mutex);
+    if (joints_this_step_ <= solver_.max_dantzig_contacts)
+      dantzig_step(dt);
+    else
+      quick_step(world_, dt, solver_.quick_step_iterations);
   }
   after_step(dt);
   if (!owns_group_) dJointGroupEmpty(group_);  // after_step empties the adapter's own group
 }
 
 namespace {
-// Set by the message handler when dWorldStep's LCP reports a failure (step() runs on one thread).
+// Set by the message handler when dWorldStep's LCP reports a failure (under g_solver_mutex).
 bool g_lcp_failed = false;
 dMessageFunction* g_previous_handler = nullptr;
 
@@ -499,8 +520,7 @@ void OdeWorld::dantzig_step(double dt) {
     dBodySetForce(s.body, s.force[0], s.force[1], s.force[2]);
     dBodySetTorque(s.body, s.torque[0], s.torque[1], s.torque[2]);
   }
-  dWorldSetQuickStepNumIterations(world_, std::max(1, solver_.quick_step_iterations));
-  dWorldQuickStep(world_, dt);
+  quick_step(world_, dt, solver_.quick_step_iterations);
 }
 
 }  // namespace fracture::ode

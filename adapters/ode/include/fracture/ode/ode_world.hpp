@@ -45,7 +45,14 @@
 // one to go closes it. A user who creates the world first has already called dInitODE2; the
 // adapter's pair of calls is then harmless.
 //
-// Threading: as world.hpp says, one thread (the one stepping ODE) calls everything.
+// Threading: as world.hpp says, one thread (the one stepping ODE) calls everything. Worlds in
+// different threads: ODE steps every world that has no threading implementation of its own with one
+// process-wide job list, which two threads stepping at once corrupt (ODE aborts). make_default's
+// world has its own (dThreadingAllocateSelfThreadedImplementation); give yours one the same way.
+// ODE's solvers use process-wide state (QuickStep's random generator, the message handler through
+// which an LCP failure is seen): step() solves under one process-wide lock and reseeds QuickStep's
+// generator first, so the same world state gives the same step in any thread. If you step ODE
+// yourself from several threads, serialize the solver calls the same way.
 // Nothing throws: unusable input gives an invalid id.
 
 #include <ode/ode.h>
@@ -214,6 +221,7 @@ class OdeWorld final : public World {
   dSpaceID space_ = nullptr;
   dJointGroupID group_ = nullptr;
   bool owns_world_ = false;  // world_ and space_
+  dThreadingImplementationID threading_ = nullptr;  // make_default's world steps with its own
   bool owns_group_ = false;
   double step_size_ = kDefaultStepSize;
   StepSolver solver_;
