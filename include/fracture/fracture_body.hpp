@@ -97,12 +97,11 @@ constexpr int kUniformPattern = 63;
 
 // Crack area of tet t, whose nodes `ids` have the owners `o` (at least two distinct).
 template <class Scalar, class Partition>
-Scalar tet_crack_area(const TetMesh<Scalar>& mesh, int t, const std::array<int, 4>& ids, const std::array<int, 4>& o,
-                      const Partition& partition, const SplitSettings& split, TetSplit<Scalar>& scratch) {
+Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids, const std::array<int, 4>& o, const Partition& partition,
+                      const SplitSettings& split) {
   std::array<Eigen::Matrix<Scalar, 3, 1>, 4> x;
   for (int k = 0; k < 4; ++k) x[static_cast<size_t>(k)] = mesh.nodes.row(ids[static_cast<size_t>(k)]).transpose();
-  split_tet<Scalar>(t, ids, x, o, [&](int k) { return partition.point(k); }, split, scratch, /*cracks_only=*/true);
-  return scratch.crack_area();
+  return split_crack_area<Scalar>(ids, x, o, [&](int k) { return partition.point(k); }, split);
 }
 
 }  // namespace detail
@@ -184,7 +183,11 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     unsigned char pattern;
   };
   std::vector<Before> crack_before;  // for undoing the last point
-  TetSplit<Scalar> scratch;
+  // With Midpoint cuts a tet's crack area is a function of its pattern alone, and a tet often
+  // comes back to a pattern it had (a region is taken over node by node): the areas computed so
+  // far, by (tet, pattern), are looked up instead of splitting the tet again (the same number).
+  detail::EdgePointMap area_index(pattern_decides ? 4 * static_cast<size_t>(settings.max_points) : 0);
+  std::vector<Scalar> area_by_pattern;
   Rng rng(settings.seed);
   double area = 0;
   int drawn_tet = -1;
@@ -227,7 +230,17 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
           if (code == old_code && (code == detail::kUniformPattern || pattern_decides)) continue;
           crack_before.push_back({u, crack[static_cast<size_t>(u)], old_code});
           old_code = static_cast<unsigned char>(code);
-          const Scalar a_new = code == detail::kUniformPattern ? Scalar(0) : detail::tet_crack_area(mesh, u, ids, o, partition, split, scratch);
+          Scalar a_new = 0;
+          if (code != detail::kUniformPattern) {
+            if (pattern_decides) {
+              bool inserted = false;
+              const int index = area_index.find_or_insert(detail::EdgePointMap::key(u, code), static_cast<int>(area_by_pattern.size()), inserted);
+              if (inserted) area_by_pattern.push_back(detail::tet_crack_area(mesh, ids, o, partition, split));
+              a_new = area_by_pattern[static_cast<size_t>(index)];
+            } else {
+              a_new = detail::tet_crack_area(mesh, ids, o, partition, split);
+            }
+          }
           area += static_cast<double>(a_new - crack[static_cast<size_t>(u)]);
           crack[static_cast<size_t>(u)] = a_new;
         }

@@ -126,6 +126,131 @@ SplitVec3<Scalar> clamp_in_triangle(const SplitVec3<Scalar>& x, const SplitVec3<
 
 }  // namespace detail
 
+/// The crack area (m^2) of the split of a tet (the same arguments as split_tet): exactly
+/// split_tet(...).crack_area(), bit for bit, without building the split's keyed points,
+/// sub-tets or oriented crack triangles. The point loop of fracture_body needs only this
+/// number after every added point, for every tet whose owners changed.
+template <class Scalar, class OwnerPoint>
+Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x, const std::array<int, 4>& owner,
+                        OwnerPoint&& owner_point, const SplitSettings& settings) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Scalar c = static_cast<Scalar>(std::clamp(settings.clamp, 1e-3, 0.2));
+  const bool bisector = settings.placement == CutPlacement::Bisector;
+  auto bisector_plane = [&](int oa, int ob, Vec3& n, Scalar& d) {
+    const Vec3 pa = owner_point(oa), pb = owner_point(ob);
+    n = pb - pa;
+    d = (pb.squaredNorm() - pa.squaredNorm()) / 2;
+  };
+  // Edge points, in split_tet's order and arithmetic.
+  Vec3 edge[4][4];
+  Vec3 edge_sum = Vec3::Zero();
+  int edge_count = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      if (owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)]) continue;
+      const int p = node[static_cast<size_t>(i)] < node[static_cast<size_t>(j)] ? i : j, q = p == i ? j : i;
+      Scalar t = Scalar(0.5);
+      if (bisector) {
+        Vec3 n;
+        Scalar d;
+        bisector_plane(owner[static_cast<size_t>(p)], owner[static_cast<size_t>(q)], n, d);
+        const Scalar denominator = n.dot(x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
+        const Scalar candidate = (d - n.dot(x[static_cast<size_t>(p)])) / denominator;
+        if (std::isfinite(candidate)) t = candidate;
+      }
+      t = std::clamp(t, c, 1 - c);
+      edge[i][j] = edge[j][i] = x[static_cast<size_t>(p)] + t * (x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
+      edge_sum += edge[i][j];
+      ++edge_count;
+    }
+  std::array<int, 4> distinct{};
+  int owners = 0;
+  for (int i = 0; i < 4; ++i) {
+    bool seen = false;
+    for (int k = 0; k < owners; ++k) seen |= distinct[static_cast<size_t>(k)] == owner[static_cast<size_t>(i)];
+    if (!seen) distinct[static_cast<size_t>(owners++)] = owner[static_cast<size_t>(i)];
+  }
+  // Face points of the faces with three owners (only a tet with three or four owners has one).
+  Vec3 face[4];
+  bool has_face[4] = {false, false, false, false};
+  if (owners >= 3)
+    for (int f = 0; f < 4; ++f) {
+      const auto& fv = kTetFaces[static_cast<size_t>(f)];
+      const int u = fv[0], v = fv[1], w = fv[2];
+      const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
+      if (ou == ov || ov == ow || ou == ow) continue;
+      std::array<int, 3> s = {u, v, w};
+      std::sort(s.begin(), s.end(), [&](int a, int b) { return node[static_cast<size_t>(a)] < node[static_cast<size_t>(b)]; });
+      const Vec3 &a = x[static_cast<size_t>(s[0])], &b = x[static_cast<size_t>(s[1])], &cc = x[static_cast<size_t>(s[2])];
+      Vec3 position = (a + b + cc) / Scalar(3);
+      if (bisector) {
+        Eigen::Matrix<Scalar, 3, 3> A;
+        Vec3 rhs, n1, n2;
+        Scalar d1, d2;
+        bisector_plane(owner[static_cast<size_t>(s[0])], owner[static_cast<size_t>(s[1])], n1, d1);
+        bisector_plane(owner[static_cast<size_t>(s[0])], owner[static_cast<size_t>(s[2])], n2, d2);
+        const Vec3 nf = (b - a).cross(cc - a);
+        A.row(0) = n1.transpose();
+        A.row(1) = n2.transpose();
+        A.row(2) = nf.transpose();
+        rhs << d1, d2, nf.dot(a);
+        const Eigen::FullPivLU<Eigen::Matrix<Scalar, 3, 3>> lu(A);
+        if (lu.isInvertible()) {
+          const Vec3 solved = lu.solve(rhs);
+          if (solved.allFinite()) position = solved;
+        }
+        position = detail::clamp_in_triangle<Scalar>(position, a, b, cc, c);
+      }
+      face[f] = position;
+      has_face[f] = true;
+    }
+  // The interior point.
+  const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
+  Vec3 interior = centroid;
+  if (owners == 2) {
+    interior = edge_sum / Scalar(edge_count);
+  } else if (bisector) {
+    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, owners - 1);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(owners - 1);
+    for (int k = 1; k < owners; ++k) {
+      Vec3 n;
+      Scalar dk;
+      bisector_plane(distinct[0], distinct[static_cast<size_t>(k)], n, dk);
+      N.col(k - 1) = n;
+      d(k - 1) = dk;
+    }
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> G = N.transpose() * N;
+    const Eigen::FullPivLU<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> lu(G);
+    if (lu.isInvertible()) {
+      const Vec3 candidate = centroid + N * lu.solve(d - N.transpose() * centroid);
+      if (candidate.allFinite()) interior = candidate;
+    }
+  }
+  const Scalar smallest_coordinate = owners == 2 && edge_count == 3 ? Scalar(1) / Scalar(6) : Scalar(0.25);
+  if (bisector || smallest_coordinate < c) interior = detail::clamp_in_tet<Scalar>(interior, x, c);
+  // The crack triangles (interior, s1, s2), in split_tet's order.
+  Scalar area = 0;
+  auto add = [&](const Vec3& s1, const Vec3& s2) {
+    const Vec3 n = (s1 - interior).cross(s2 - interior);
+    area += n.norm() / Scalar(2);
+  };
+  for (int f = 0; f < 4; ++f) {
+    const auto& fv = kTetFaces[static_cast<size_t>(f)];
+    const int u = fv[0], v = fv[1], w = fv[2];
+    const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
+    if (ou == ov && ov == ow) continue;
+    if (has_face[f]) {
+      const int corner[3] = {u, v, w};
+      for (int k = 0; k < 3; ++k) add(face[f], edge[corner[k]][corner[(k + 1) % 3]]);
+    } else {
+      const int b = ou == ov ? w : (ou == ow ? v : u);
+      const int a = b == u ? v : u, a2 = u + v + w - a - b;
+      add(edge[a][b], edge[a2][b]);
+    }
+  }
+  return area;
+}
+
 /// Splits tet `tet` with global node ids `node`, rest positions `x` and node owners `owner`
 /// (at least two distinct). `owner_point(o)` gives fracture point o's position (m), used by
 /// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets are
