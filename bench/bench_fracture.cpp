@@ -179,6 +179,10 @@ int main(int argc, char** argv) {
       fracture::FractureSettings settings;
       settings.max_points = 4 * target + 64;
       settings.min_piece_volume_fraction = 1e-6;
+      // Energy alone decides, as in the thesis: with the material's tensile strength (the
+      // default since the stress criterion) this 6 m/s drop does not crack spot at ~10k tets, and
+      // the table measures the cost of an event against its number of pieces.
+      settings.tensile_strength = 0;
       // Toughness that gives about `target` pieces: bisection on log Gc.
       double lo_g = 1e-3, hi_g = 1e4;
       fracture::FractureResult<double> r;
