@@ -62,9 +62,12 @@ if(TARGET fracture_tool)
     solve ${_fem}/block.node --fixed ${_fem}/block_fixed.txt --forces ${_fem}/block_forces.txt --E 0 --nu 0.3)
   reliability_cli_test(tool_incompressible fracture_tool 2 "\"error\": \"material: Poisson's ratio nu = 0.5; must be finite and in \\[0, 0.5\\)"
     solve ${_fem}/block.node --fixed ${_fem}/block_fixed.txt --forces ${_fem}/block_forces.txt --E 1e9 --nu 0.5)
-  # Absurd scales are handled: a 0.1 mm and a 10 km cube break into closed pieces.
+  # Absurd scales are handled: a 0.1 mm and a 10 km cube break into closed pieces. The crack costs
+  # Gc x area (~L^2) while the stored energy of a given speed change goes with the mass (~L^3): the
+  # tiny glass cube needs 3e-7 N s (a 120 m/s speed change; at 2e-8 N s, E_S = 1e-9 J is below the
+  # 8e-8 J of one crack, and it rightly stays whole).
   reliability_cli_test(tool_tiny_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
-    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 2e-8 --velocity 0 0 -4 --strength 0)
+    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 3e-7 --velocity 0 0 -4 --strength 0)
   reliability_cli_test(tool_huge_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
     fracture ${_bad}/huge_cube.obj --material glass --target-tets 2000 --point 5e3 5e3 0 --impulse 0 0 2e16 --velocity 0 0 -4 --strength 0)
 endif()
