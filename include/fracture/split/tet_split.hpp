@@ -126,145 +126,28 @@ SplitVec3<Scalar> clamp_in_triangle(const SplitVec3<Scalar>& x, const SplitVec3<
 
 }  // namespace detail
 
-/// The crack area (m^2) of the split of a tet (the same arguments as split_tet): exactly
-/// split_tet(...).crack_area(), bit for bit, without building the split's keyed points,
-/// sub-tets or oriented crack triangles. The point loop of fracture_body needs only this
-/// number after every added point, for every tet whose owners changed.
-template <class Scalar, class OwnerPoint>
-Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x, const std::array<int, 4>& owner,
-                        OwnerPoint&& owner_point, const SplitSettings& settings) {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  const Scalar c = static_cast<Scalar>(std::clamp(settings.clamp, 1e-3, 0.2));
-  const bool bisector = settings.placement == CutPlacement::Bisector;
-  auto bisector_plane = [&](int oa, int ob, Vec3& n, Scalar& d) {
-    const Vec3 pa = owner_point(oa), pb = owner_point(ob);
-    n = pb - pa;
-    d = (pb.squaredNorm() - pa.squaredNorm()) / 2;
-  };
-  // Edge points, in split_tet's order and arithmetic.
-  Vec3 edge[4][4];
-  Vec3 edge_sum = Vec3::Zero();
-  int edge_count = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      if (owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)]) continue;
-      const int p = node[static_cast<size_t>(i)] < node[static_cast<size_t>(j)] ? i : j, q = p == i ? j : i;
-      Scalar t = Scalar(0.5);
-      if (bisector) {
-        Vec3 n;
-        Scalar d;
-        bisector_plane(owner[static_cast<size_t>(p)], owner[static_cast<size_t>(q)], n, d);
-        const Scalar denominator = n.dot(x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
-        const Scalar candidate = (d - n.dot(x[static_cast<size_t>(p)])) / denominator;
-        if (std::isfinite(candidate)) t = candidate;
-      }
-      t = std::clamp(t, c, 1 - c);
-      edge[i][j] = edge[j][i] = x[static_cast<size_t>(p)] + t * (x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
-      edge_sum += edge[i][j];
-      ++edge_count;
-    }
-  std::array<int, 4> distinct{};
-  int owners = 0;
-  for (int i = 0; i < 4; ++i) {
-    bool seen = false;
-    for (int k = 0; k < owners; ++k) seen |= distinct[static_cast<size_t>(k)] == owner[static_cast<size_t>(i)];
-    if (!seen) distinct[static_cast<size_t>(owners++)] = owner[static_cast<size_t>(i)];
-  }
-  // Face points of the faces with three owners (only a tet with three or four owners has one).
-  Vec3 face[4];
+namespace detail {
+
+// Where a tet's cut points lie: on each edge between two owners, on each face with three owners,
+// and inside. split_tet and split_crack_area share it, so their points agree bit for bit.
+template <class Scalar>
+struct CutPoints {
+  SplitVec3<Scalar> edge[4][4];       // [i][j] = [j][i], for owner[i] != owner[j]
+  SplitVec3<Scalar> face[4];          // for has_face[f]
   bool has_face[4] = {false, false, false, false};
-  if (owners >= 3)
-    for (int f = 0; f < 4; ++f) {
-      const auto& fv = kTetFaces[static_cast<size_t>(f)];
-      const int u = fv[0], v = fv[1], w = fv[2];
-      const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
-      if (ou == ov || ov == ow || ou == ow) continue;
-      std::array<int, 3> s = {u, v, w};
-      std::sort(s.begin(), s.end(), [&](int a, int b) { return node[static_cast<size_t>(a)] < node[static_cast<size_t>(b)]; });
-      const Vec3 &a = x[static_cast<size_t>(s[0])], &b = x[static_cast<size_t>(s[1])], &cc = x[static_cast<size_t>(s[2])];
-      Vec3 position = (a + b + cc) / Scalar(3);
-      if (bisector) {
-        Eigen::Matrix<Scalar, 3, 3> A;
-        Vec3 rhs, n1, n2;
-        Scalar d1, d2;
-        bisector_plane(owner[static_cast<size_t>(s[0])], owner[static_cast<size_t>(s[1])], n1, d1);
-        bisector_plane(owner[static_cast<size_t>(s[0])], owner[static_cast<size_t>(s[2])], n2, d2);
-        const Vec3 nf = (b - a).cross(cc - a);
-        A.row(0) = n1.transpose();
-        A.row(1) = n2.transpose();
-        A.row(2) = nf.transpose();
-        rhs << d1, d2, nf.dot(a);
-        const Eigen::FullPivLU<Eigen::Matrix<Scalar, 3, 3>> lu(A);
-        if (lu.isInvertible()) {
-          const Vec3 solved = lu.solve(rhs);
-          if (solved.allFinite()) position = solved;
-        }
-        position = detail::clamp_in_triangle<Scalar>(position, a, b, cc, c);
-      }
-      face[f] = position;
-      has_face[f] = true;
-    }
-  // The interior point.
-  const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
-  Vec3 interior = centroid;
-  if (owners == 2) {
-    interior = edge_sum / Scalar(edge_count);
-  } else if (bisector) {
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, owners - 1);
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(owners - 1);
-    for (int k = 1; k < owners; ++k) {
-      Vec3 n;
-      Scalar dk;
-      bisector_plane(distinct[0], distinct[static_cast<size_t>(k)], n, dk);
-      N.col(k - 1) = n;
-      d(k - 1) = dk;
-    }
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> G = N.transpose() * N;
-    const Eigen::FullPivLU<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> lu(G);
-    if (lu.isInvertible()) {
-      const Vec3 candidate = centroid + N * lu.solve(d - N.transpose() * centroid);
-      if (candidate.allFinite()) interior = candidate;
-    }
-  }
-  const Scalar smallest_coordinate = owners == 2 && edge_count == 3 ? Scalar(1) / Scalar(6) : Scalar(0.25);
-  if (bisector || smallest_coordinate < c) interior = detail::clamp_in_tet<Scalar>(interior, x, c);
-  // The crack triangles (interior, s1, s2), in split_tet's order.
-  Scalar area = 0;
-  auto add = [&](const Vec3& s1, const Vec3& s2) {
-    const Vec3 n = (s1 - interior).cross(s2 - interior);
-    area += n.norm() / Scalar(2);
-  };
-  for (int f = 0; f < 4; ++f) {
-    const auto& fv = kTetFaces[static_cast<size_t>(f)];
-    const int u = fv[0], v = fv[1], w = fv[2];
-    const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
-    if (ou == ov && ov == ow) continue;
-    if (has_face[f]) {
-      const int corner[3] = {u, v, w};
-      for (int k = 0; k < 3; ++k) add(face[f], edge[corner[k]][corner[(k + 1) % 3]]);
-    } else {
-      const int b = ou == ov ? w : (ou == ow ? v : u);
-      const int a = b == u ? v : u, a2 = u + v + w - a - b;
-      add(edge[a][b], edge[a2][b]);
-    }
-  }
-  return area;
-}
+  std::array<int, 3> face_nodes[4];   // face f's local nodes in the order of their global ids
+  SplitVec3<Scalar> interior;
+  std::array<int, 4> distinct{};      // the tet's distinct owners, in node order
+  int owners = 0;
+};
 
-/// Splits tet `tet` with global node ids `node`, rest positions `x` and node owners `owner`
-/// (at least two distinct). `owner_point(o)` gives fracture point o's position (m), used by
-/// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets are
-/// skipped (for the crack area alone).
 template <class Scalar, class OwnerPoint>
-void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x,
-               const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings, TetSplit<Scalar>& out,
-               bool cracks_only = false) {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::array<SplitVec3<Scalar>, 4>& x,
+                                   const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings) {
+  using Vec3 = SplitVec3<Scalar>;
   const Scalar c = static_cast<Scalar>(std::clamp(settings.clamp, 1e-3, 0.2));
   const bool bisector = settings.placement == CutPlacement::Bisector;
-  out.num_points = out.num_sub_tets = out.num_cracks = 0;
-  for (int i = 0; i < 4; ++i) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Node, node[static_cast<size_t>(i)], -1, -1}, x[static_cast<size_t>(i)]};
-
+  CutPoints<Scalar> out;
   // Bisector plane n.x = d between the points of owners oa and ob (equidistant points).
   auto bisector_plane = [&](int oa, int ob, Vec3& n, Scalar& d) {
     const Vec3 pa = owner_point(oa), pb = owner_point(ob);
@@ -273,9 +156,6 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
   };
 
   // Edge points, computed in the order of global ids so both tets on an edge agree exactly.
-  int edge_point[4][4];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) edge_point[i][j] = -1;
   Vec3 edge_sum = Vec3::Zero();
   int edge_count = 0;
   for (int i = 0; i < 4; ++i)
@@ -292,36 +172,29 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
         if (std::isfinite(candidate)) t = candidate;
       }
       t = std::clamp(t, c, 1 - c);
-      const Vec3 position = x[static_cast<size_t>(p)] + t * (x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
-      edge_point[i][j] = edge_point[j][i] = out.num_points;
-      out.points[static_cast<size_t>(out.num_points++)] = {
-          {SplitPointKind::Edge, std::min(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), std::max(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), -1}, position};
-      edge_sum += position;
+      out.edge[i][j] = out.edge[j][i] = x[static_cast<size_t>(p)] + t * (x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
+      edge_sum += out.edge[i][j];
       ++edge_count;
     }
 
-  // Distinct owners of the tet.
-  std::array<int, 4> distinct{};
-  int owners = 0;
   for (int i = 0; i < 4; ++i) {
     bool seen = false;
-    for (int k = 0; k < owners; ++k) seen |= distinct[static_cast<size_t>(k)] == owner[static_cast<size_t>(i)];
-    if (!seen) distinct[static_cast<size_t>(owners++)] = owner[static_cast<size_t>(i)];
+    for (int k = 0; k < out.owners; ++k) seen |= out.distinct[static_cast<size_t>(k)] == owner[static_cast<size_t>(i)];
+    if (!seen) out.distinct[static_cast<size_t>(out.owners++)] = owner[static_cast<size_t>(i)];
   }
 
   // Face points for faces with three owners.
-  auto& face_point = out.face_points;
-  face_point = {-1, -1, -1, -1};
   for (int f = 0; f < 4; ++f) {
     const auto& fv = kTetFaces[static_cast<size_t>(f)];
     const int u = fv[0], v = fv[1], w = fv[2];
     const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
     if (ou == ov || ov == ow || ou == ow) continue;
-    // Canonical order by global id.
-    std::array<int, 3> s = {u, v, w};
+    std::array<int, 3> s = {u, v, w};  // canonical order by global id
     std::sort(s.begin(), s.end(), [&](int a, int b) { return node[static_cast<size_t>(a)] < node[static_cast<size_t>(b)]; });
     const Vec3 &a = x[static_cast<size_t>(s[0])], &b = x[static_cast<size_t>(s[1])], &cc = x[static_cast<size_t>(s[2])];
     Vec3 position = (a + b + cc) / Scalar(3);
+    // The centroid's barycentric coordinates (1/3) are above any clamp (<= 0.2): only Bisector
+    // points need clamping.
     if (bisector) {
       Eigen::Matrix<Scalar, 3, 3> A;
       Vec3 rhs, n1, n2;
@@ -338,28 +211,26 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
         const Vec3 solved = lu.solve(rhs);
         if (solved.allFinite()) position = solved;
       }
+      position = clamp_in_triangle<Scalar>(position, a, b, cc, c);
     }
-    // The centroid's barycentric coordinates (1/3) are above any clamp (<= 0.2): only Bisector
-    // points need clamping.
-    if (bisector) position = detail::clamp_in_triangle<Scalar>(position, a, b, cc, c);
-    face_point[static_cast<size_t>(f)] = out.num_points;
-    out.points[static_cast<size_t>(out.num_points++)] = {
-        {SplitPointKind::Face, node[static_cast<size_t>(s[0])], node[static_cast<size_t>(s[1])], node[static_cast<size_t>(s[2])]}, position};
+    out.face[f] = position;
+    out.has_face[f] = true;
+    out.face_nodes[f] = s;
   }
 
   // The interior point: on the owners' common bisector locus where there is one.
   const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
   Vec3 interior = centroid;
-  if (owners == 2) {
+  if (out.owners == 2) {
     // The mean of the cut edge points: on the bisector plane (Bisector) or the tet's mid-surface.
     interior = edge_sum / Scalar(edge_count);
   } else if (bisector) {
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, owners - 1);
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(owners - 1);
-    for (int k = 1; k < owners; ++k) {
+    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, out.owners - 1);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(out.owners - 1);
+    for (int k = 1; k < out.owners; ++k) {
       Vec3 n;
       Scalar dk;
-      bisector_plane(distinct[0], distinct[static_cast<size_t>(k)], n, dk);
+      bisector_plane(out.distinct[0], out.distinct[static_cast<size_t>(k)], n, dk);
       N.col(k - 1) = n;
       d(k - 1) = dk;
     }
@@ -374,8 +245,81 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
   // Midpoint interior points have known barycentric coordinates: 1/2 and 1/6 (1+3 split: the
   // mean of the three cut edges' midpoints) or 1/4 (all other cases); clamp_in_tet would return
   // them unchanged unless the smallest is under the clamp.
-  const Scalar smallest_coordinate = owners == 2 && edge_count == 3 ? Scalar(1) / Scalar(6) : Scalar(0.25);
-  if (bisector || smallest_coordinate < c) interior = detail::clamp_in_tet<Scalar>(interior, x, c);
+  const Scalar smallest_coordinate = out.owners == 2 && edge_count == 3 ? Scalar(1) / Scalar(6) : Scalar(0.25);
+  if (bisector || smallest_coordinate < c) interior = clamp_in_tet<Scalar>(interior, x, c);
+  out.interior = interior;
+  return out;
+}
+
+}  // namespace detail
+
+/// The crack area (m^2) of the split of a tet (the same arguments as split_tet): exactly
+/// split_tet(...).crack_area(), bit for bit, without building the split's keyed points,
+/// sub-tets or oriented crack triangles. The point loop of fracture_body needs only this
+/// number after every added point, for every tet whose owners changed.
+template <class Scalar, class OwnerPoint>
+Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x, const std::array<int, 4>& owner,
+                        OwnerPoint&& owner_point, const SplitSettings& settings) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
+  const Vec3& interior = cut.interior;
+  // The crack triangles (interior, s1, s2), in split_tet's order.
+  Scalar area = 0;
+  auto add = [&](const Vec3& s1, const Vec3& s2) {
+    const Vec3 n = (s1 - interior).cross(s2 - interior);
+    area += n.norm() / Scalar(2);
+  };
+  for (int f = 0; f < 4; ++f) {
+    const auto& fv = kTetFaces[static_cast<size_t>(f)];
+    const int u = fv[0], v = fv[1], w = fv[2];
+    const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
+    if (ou == ov && ov == ow) continue;
+    if (cut.has_face[f]) {
+      const int corner[3] = {u, v, w};
+      for (int k = 0; k < 3; ++k) add(cut.face[f], cut.edge[corner[k]][corner[(k + 1) % 3]]);
+    } else {
+      const int b = ou == ov ? w : (ou == ow ? v : u);
+      const int a = b == u ? v : u, a2 = u + v + w - a - b;
+      add(cut.edge[a][b], cut.edge[a2][b]);
+    }
+  }
+  return area;
+}
+
+/// Splits tet `tet` with global node ids `node`, rest positions `x` and node owners `owner`
+/// (at least two distinct). `owner_point(o)` gives fracture point o's position (m), used by
+/// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets are
+/// skipped (for the crack area alone).
+template <class Scalar, class OwnerPoint>
+void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x,
+               const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings, TetSplit<Scalar>& out,
+               bool cracks_only = false) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  out.num_points = out.num_sub_tets = out.num_cracks = 0;
+  for (int i = 0; i < 4; ++i) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Node, node[static_cast<size_t>(i)], -1, -1}, x[static_cast<size_t>(i)]};
+
+  const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
+  int edge_point[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) edge_point[i][j] = -1;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      if (owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)]) continue;
+      edge_point[i][j] = edge_point[j][i] = out.num_points;
+      out.points[static_cast<size_t>(out.num_points++)] = {
+          {SplitPointKind::Edge, std::min(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), std::max(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), -1},
+          cut.edge[i][j]};
+    }
+  auto& face_point = out.face_points;
+  face_point = {-1, -1, -1, -1};
+  for (int f = 0; f < 4; ++f) {
+    if (!cut.has_face[f]) continue;
+    const auto& s = cut.face_nodes[f];
+    face_point[static_cast<size_t>(f)] = out.num_points;
+    out.points[static_cast<size_t>(out.num_points++)] = {
+        {SplitPointKind::Face, node[static_cast<size_t>(s[0])], node[static_cast<size_t>(s[1])], node[static_cast<size_t>(s[2])]}, cut.face[f]};
+  }
+  const Vec3& interior = cut.interior;
   const int T = out.num_points;
   out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Interior, tet, -1, -1}, interior};
 
