@@ -56,3 +56,57 @@ TEST_CASE("A piece under the minimum volume is merged into its neighbour and its
   CHECK(fracture_test::surface_ok(one.pieces[0].surface));
   for (int f = 0; f < one.pieces[0].surface.num_faces(); ++f) CHECK(one.pieces[0].surface.tags(f) == fracture::TriMesh<double>::kSurfaceTag);
 }
+
+TEST_CASE("Bisector cut points far outside a face are clamped inside it, and every piece stays closed", "[pieces][split]") {
+  // Found by fuzz_pieces (12 jittered nodes of two cubes, 4 owners, Bisector cuts). The bisector
+  // planes of three owners met far outside some faces; the old clamp (raise the small barycentric
+  // coordinates to the clamp, renormalize) left those face points within 1e-6 of a node, their
+  // sub-tets flat and the crack triangles' orientation test meaningless: two pieces' surfaces
+  // were not closed (one enclosed 0.28 of its 0.59 m^3).
+  fracture::TetMesh<double> mesh;
+  mesh.nodes.resize(12, 3);
+  mesh.nodes << 0.0062374708210395768, -0.13806706649094846, -0.036703066084289505, 1.1266759188545055, 0.12667591879040277,
+      -0.14864284119921736, -0.14864284119921736, 0.85135715880078267, -0.14864284119921736, 0.85135715880078267, 0.85135715880078267,
+      -0.14864284119921736, -0.14864284119921736, 1.8513571588007827, -0.14864284119921736, 0.85135715880078267, 1.8513613598316672,
+      0.12667591885450544, 0.12667591885450544, 0.12667591885450544, 1.1266759188545055, 1.1266759188545055, 0.12667591885450544,
+      1.1266759188545055, 0.12667591885450544, 1.1266759188545055, 1.1266759188545055, 1.1265845498407854, 1.0693984719352994,
+      0.82510478623830108, -0.17672576465563397, 1.9824951087565577, 1.1853249619894834, 0.95352067809016838, 2.0513471208093703,
+      1.1867145662749627;
+  mesh.tets.resize(12, 4);
+  mesh.tets << 0, 1, 3, 9, 0, 7, 1, 9, 0, 3, 2, 9, 0, 2, 8, 9, 0, 6, 7, 9, 0, 8, 6, 9, 2, 3, 5, 11, 2, 9, 3, 11, 2, 5, 4, 11, 2, 4, 10, 11, 2, 8, 9,
+      11, 2, 10, 8, 11;
+  REQUIRE(mesh.update_topology() == 0);
+  const std::vector<int> owner = {2, 2, 3, 2, 0, 3, 2, 3, 1, 1, 3, 2};
+  const Vec3 points[] = {{1.3374604098596674, 1.4820262802285489, 1.4537860477697988},
+                         {-0.43027812340262539, 2.4892299582694335, 1.4537860477697988},
+                         {1.3873562555565333, 2.4892298183905455, 1.4537860477675382},
+                         {0.77910213658568805, 2.4892299582694335, 1.4537860477697921}};
+  double body = 0;
+  for (int t = 0; t < mesh.num_tets(); ++t)
+    body += fracture::tet_signed_volume<double>(mesh.nodes.row(mesh.tets(t, 0)), mesh.nodes.row(mesh.tets(t, 1)),
+                                                mesh.nodes.row(mesh.tets(t, 2)), mesh.nodes.row(mesh.tets(t, 3)));
+  fracture::PieceSettings settings;
+  settings.split.placement = fracture::CutPlacement::Bisector;
+  settings.split.clamp = 0.1;
+  const double min_volume = GENERATE(0.0, 0.023245365433065362);  // the finding merged one piece
+  settings.min_volume = min_volume;
+  const auto set = fracture::build_pieces(mesh, owner, [&](int o) { return points[o]; }, settings);
+  REQUIRE(set.pieces.size() >= 3);
+  double total = 0;
+  for (const auto& piece : set.pieces) {
+    CHECK(fracture_test::surface_ok(piece.surface));
+    double enclosed = 0;
+    for (int f = 0; f < piece.surface.num_faces(); ++f)
+      enclosed += piece.surface.vertices.row(piece.surface.faces(f, 0))
+                      .dot(piece.surface.vertices.row(piece.surface.faces(f, 1)).cross(piece.surface.vertices.row(piece.surface.faces(f, 2)))) /
+                  6;
+    CHECK(enclosed == Approx(piece.volume).epsilon(1e-12));
+    // Every sub-tet keeps a volume of the order of clamp^3 of its parent (the smallest here is 0.02 m^3).
+    for (int t = 0; t < piece.mesh.num_tets(); ++t)
+      CHECK(fracture::tet_signed_volume<double>(piece.mesh.nodes.row(piece.mesh.tets(t, 0)), piece.mesh.nodes.row(piece.mesh.tets(t, 1)),
+                                                piece.mesh.nodes.row(piece.mesh.tets(t, 2)), piece.mesh.nodes.row(piece.mesh.tets(t, 3))) >
+            1e-8);
+    total += piece.volume;
+  }
+  CHECK(total == Approx(body).epsilon(1e-12));
+}

@@ -90,8 +90,23 @@ namespace detail {
 template <class Scalar>
 using SplitVec3 = Eigen::Matrix<Scalar, 3, 1>;
 
-// Barycentric coordinates of x in the tet p[0..3] (ratios of signed volumes) clamped to >= c
-// and renormalized.
+// Barycentric coordinates l (summing to 1) with one below c, moved along the line to the
+// centroid until the smallest is c: the closest such point on that line, and every coordinate
+// ends >= c. (Raising the small coordinates to c and renormalizing does not bound them: a point
+// far outside, l = (-1e5, 1e5, 1), would land within 1e-6 of a node.)
+template <class Scalar, int n>
+Eigen::Matrix<Scalar, n, 1> shrink_to_clamp(const Eigen::Matrix<Scalar, n, 1>& l, Scalar c) {
+  const Scalar centre = Scalar(1) / Scalar(n);  // > c: the clamp is at most 0.2
+  Scalar s = 1;
+  for (int i = 0; i < n; ++i)
+    if (l(i) < c) s = std::min(s, (centre - c) / (centre - l(i)));
+  Eigen::Matrix<Scalar, n, 1> out = Eigen::Matrix<Scalar, n, 1>::Constant(centre) + s * (l - Eigen::Matrix<Scalar, n, 1>::Constant(centre));
+  out = out.cwiseMax(c);  // rounding
+  return out / out.sum();
+}
+
+// x, or when one of its barycentric coordinates in the tet p[0..3] (ratios of signed volumes)
+// is below c, the point moved towards the centroid until none is.
 template <class Scalar>
 SplitVec3<Scalar> clamp_in_tet(const SplitVec3<Scalar>& x, const std::array<SplitVec3<Scalar>, 4>& p, Scalar c) {
   const Scalar total = tet_signed_volume(p[0], p[1], p[2], p[3]);
@@ -100,8 +115,7 @@ SplitVec3<Scalar> clamp_in_tet(const SplitVec3<Scalar>& x, const std::array<Spli
   l /= total;
   if (!l.allFinite()) l.setConstant(Scalar(0.25));
   if (l.minCoeff() >= c) return x;
-  l = l.cwiseMax(c);
-  l /= l.sum();
+  l = shrink_to_clamp<Scalar, 4>(l / l.sum(), c);
   return l(0) * p[0] + l(1) * p[1] + l(2) * p[2] + l(3) * p[3];
 }
 
@@ -119,8 +133,11 @@ SplitVec3<Scalar> clamp_in_triangle(const SplitVec3<Scalar>& x, const SplitVec3<
     l.setConstant(Scalar(1) / 3);
   }
   if (!l.allFinite()) l.setConstant(Scalar(1) / 3);
-  l = l.cwiseMax(clamp);
-  l /= l.sum();
+  if (l.minCoeff() < clamp) {
+    l = shrink_to_clamp<Scalar, 3>(l, clamp);
+  } else {
+    l /= l.sum();
+  }
   return l(0) * a + l(1) * b + l(2) * c;
 }
 
