@@ -62,3 +62,26 @@ TEST_CASE("uniaxial stress: principal stresses (sigma, 0, 0) and psi = sigma^2 /
   }
   CHECK(e->total == Approx(sigma * sigma / (2 * mat.youngs_modulus)).epsilon(1e-9));  // unit volume
 }
+
+TEST_CASE("principal values: the closed form with its fallback is as accurate as long-double QR, clustered or not", "[energy]") {
+  // Rotated diagonal matrices with known eigenvalues: distinct, a double root (biaxial), a
+  // triple root (hydrostatic), two zeros (uniaxial), roots 1e-6 apart and all zero.
+  const Eigen::Vector3d cases[] = {{-3, 1, 2}, {2, 2, -1}, {5, 5, 5}, {1, 0, 0}, {1, 1 + 1e-6, -0.5}, {0, 0, 0}, {1e-3, -2e-3, 7}};
+  unsigned state = 12345;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0 - 0.5;
+  };
+  for (const Eigen::Vector3d& ev : cases)
+    for (int r = 0; r < 50; ++r) {
+      const Eigen::Matrix3d q = Eigen::Quaterniond(uniform(), uniform(), uniform(), uniform()).normalized().toRotationMatrix();
+      const Eigen::Matrix3d a = 3e7 * q * ev.asDiagonal() * q.transpose();
+      const Eigen::Matrix<long double, 3, 3> al = a.cast<long double>();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<long double, 3, 3>> reference(al, Eigen::EigenvaluesOnly);
+      const Eigen::Vector3d got = detail::symmetric_eigenvalues<double>(a);
+      const double scale = std::max(a.norm(), 1e-300);
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(got(k) - static_cast<double>(reference.eigenvalues()(k))) <= 1e-14 * scale);
+      CHECK(got(0) <= got(1));
+      CHECK(got(1) <= got(2));
+    }
+}

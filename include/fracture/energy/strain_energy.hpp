@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <string>
 #include <vector>
@@ -16,6 +17,28 @@
 #include "fracture/result.hpp"
 
 namespace fracture {
+
+namespace detail {
+
+// Eigenvalues (ascending) of a symmetric 3x3 matrix. The closed form (Eigen's computeDirect, the
+// roots of the characteristic cubic) is 4-5x faster than the iterative QR solver and as accurate
+// (1e-15 of |A|) while the eigenvalues are apart, but a double root of a cubic is only good to
+// sqrt(machine epsilon) (1e-8 of |A|, e.g. the two zero stresses of a uniaxial state): when two
+// of them are within 1% of the largest magnitude the iterative solver decides.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> symmetric_eigenvalues(const Eigen::Matrix<Scalar, 3, 3>& a) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> eig;
+  eig.computeDirect(a, Eigen::EigenvaluesOnly);
+  Eigen::Matrix<Scalar, 3, 1> v = eig.eigenvalues();
+  const Scalar tolerance = Scalar(1e-2) * std::max(std::abs(v(0)), std::abs(v(2)));
+  if (!(v(1) - v(0) >= tolerance && v(2) - v(1) >= tolerance)) {
+    eig.compute(a, Eigen::EigenvaluesOnly);
+    v = eig.eigenvalues();
+  }
+  return v;
+}
+
+}  // namespace detail
 
 /// Strain, stress and energy of every tet of a deformed body.
 template <class Scalar = double>
@@ -58,9 +81,7 @@ Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const Te
     const Scalar psi = Scalar(0.5) * (sigma.array() * eps.array()).sum();
     out.strain[static_cast<std::size_t>(t)] = R * eps * R.transpose();
     out.stress[static_cast<std::size_t>(t)] = R * sigma * R.transpose();
-    Eigen::SelfAdjointEigenSolver<Matrix3> eig;
-    eig.compute(sigma, Eigen::EigenvaluesOnly);  // iterative: computeDirect loses ~1e-8 of |sigma| on clustered eigenvalues
-    const auto ev = eig.eigenvalues();  // ascending
+    const Eigen::Matrix<Scalar, 3, 1> ev = detail::symmetric_eigenvalues(sigma);  // ascending
     out.principal_stresses.row(t) << ev(2), ev(1), ev(0);
     out.energy_density(t) = psi;
     out.energy(t) = psi * elements.volume(t);
