@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
         if (std::abs(n / target - 1) < 0.1) break;
         (n > target ? lo_g : hi_g) = settings.toughness;
       }
+      if (!r.fractured) std::fprintf(stderr, "warning: no fracture at Gc %g J/m^2: %s\n", settings.toughness, r.reason.c_str());
       std::vector<double> t_solve, t_points, t_split, t_pieces, t_velocity, t_total;
       for (int run = 0; run < runs; ++run) {
         const auto t0 = Clock::now();

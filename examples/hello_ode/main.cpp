@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   dInitODE2(0);
   dWorldID dynamics = dWorldCreate();
   dWorldSetGravity(dynamics, 0, 0, -9.81);
+  dWorldSetQuickStepNumIterations(dynamics, 50);
   dSpaceID space = dHashSpaceCreate(nullptr);
   dCreatePlane(space, 0, 0, 1, 0);
 
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
 
     for (int step = 0; step < 120; ++step) {  // your step, 60 Hz: collide, solve, then after_step
       dSpaceCollide(space, &world, near_callback);
-      dWorldStep(dynamics, 1.0 / 60);
+      dWorldQuickStep(dynamics, 1.0 / 60);  // dWorldStep is cubic in the contacts: seconds per step once the pieces land
       world.after_step(1.0 / 60);  // reads the joints' feedback before they are destroyed
       dJointGroupEmpty(world.contact_group());
       for (const fracture::FractureEvent& e : system.update().events)
