@@ -162,6 +162,20 @@ TEST_CASE("An absurd material is refused by prepare_body, fracture_body and Frac
   CHECK(world.bodies.empty());
 }
 
+TEST_CASE("A body at risk of volumetric locking (nu close to 0.5) is registered and the next step warns once", "[reliability][material]") {
+  ScriptedWorld world;
+  fracture::FractureSystem system(world);
+  fracture::BreakableDesc rubbery = glass_block();
+  rubbery.material.poisson_ratio = 0.49;
+  REQUIRE(system.add_body(glass_block()).ok());
+  REQUIRE(system.add_body(rubbery).ok());  // accepted: it breaks, less accurately
+  const fracture::StepReport& first = system.update();
+  REQUIRE(first.warnings.size() == 1);  // the glass block has none
+  CHECK(contains(first.warnings[0], "volumetric locking"));
+  CHECK(first.errors.empty());
+  CHECK(system.update().warnings.empty());  // once, not every step
+}
+
 TEST_CASE("An impact with a NaN or Inf impulse, point, normal or velocity is refused naming the field", "[reliability][impact]") {
   const fracture::TetMesh<double> mesh = fracture::test::box_mesh(3, 3, 3, 0.3, 0.3, 0.3);
   auto body = fracture::prepare_body(mesh, fracture::materials::glass());

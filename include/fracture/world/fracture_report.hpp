@@ -74,6 +74,8 @@ struct StepReport {
   std::vector<BodyId> prepared;       ///< bodies whose preparation finished this step (now breakable)
   std::vector<std::string> budgets;   ///< every budget that was reached, with what it stopped
   std::vector<std::string> errors;    ///< failures (bad input found late); the body involved stays unbreakable
+  std::vector<std::string> warnings;  ///< a registered body that was prepared and breaks, but less accurately (PreparedBody::warnings,
+                                      ///< e.g. volumetric locking for nu close to 0.5); once per body, in the step its preparation ends
   double ms = 0;                      ///< all of update() (ms)
 };
 

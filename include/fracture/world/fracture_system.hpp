@@ -202,7 +202,7 @@ class FractureSystem {
   std::uint64_t events_ = 0, groups_ = 0;
   int last_parts_ = 1;    // convex parts of the last body created
   double parts_ms_ = 0;   // time in convex_parts since the last reset (ms)
-  std::vector<std::string> pending_budgets_, pending_errors_;
+  std::vector<std::string> pending_budgets_, pending_errors_, pending_warnings_;
   StepReport report_;
   std::unique_ptr<detail::WorkerThread> worker_;  // last: joined first
 };
@@ -366,6 +366,8 @@ inline Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&
   prepared_tets_ += tets;
   b.tets = tets;
   b.prepared = std::make_shared<PreparedBody<double>>(std::move(prepared.value()));
+  if (b.group == 0)  // a piece inherits its body's material: its body already warned
+    for (const std::string& w : b.prepared->warnings) pending_warnings_.push_back(w);
   return {};
 }
 
@@ -545,8 +547,10 @@ inline const StepReport& FractureSystem::update() noexcept {
   world_.clear_contact_events();
   for (auto& m : pending_budgets_) report_.budgets.push_back(std::move(m));
   for (auto& m : pending_errors_) report_.errors.push_back(std::move(m));
+  for (auto& m : pending_warnings_) report_.warnings.push_back(std::move(m));
   pending_budgets_.clear();
   pending_errors_.clear();
+  pending_warnings_.clear();
   report_.ms = detail::elapsed_ms(t0);
   return report_;
 }
