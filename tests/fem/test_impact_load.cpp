@@ -97,6 +97,26 @@ TEST_CASE("patch load keeps force and moment exactly and reaches several nodes",
   CHECK(est->patches[0].speed_from_impulse);
   CHECK(est->patches[0].approach_speed == Approx(3.0 / est->patches[0].effective_mass));
 
+  // A contact that transmitted nothing loads nothing: the load is the other contact's alone.
+  ImpactInput with_idle = in;
+  with_idle.contacts.push_back(in.contacts[0]);
+  with_idle.contacts.back().impulse.setZero();
+  Result<ImpactLoad<double>> idle = make_impact_load(body.value(), with_idle, settings);
+  REQUIRE(idle.ok());
+  CHECK(idle->patches.size() == 1);
+  CHECK((idle->load.forces - est->load.forces).cwiseAbs().maxCoeff() == 0);
+  // An impulse along the surface only (friction without a normal impulse, as ODE can report),
+  // no approach: its magnitude gives the speed scale, so a finite Hertz contact time.
+  ImpactInput sliding = in;
+  sliding.contacts[0].impulse = Vector3d(2.0, 0, 0);  // the contact normal is -z
+  Result<ImpactLoad<double>> slide = make_impact_load(body.value(), sliding, settings);
+  REQUIRE(slide.ok());
+  CHECK(slide->patches[0].speed_from_impulse);
+  CHECK(slide->patches[0].approach_speed == Approx(2.0 / slide->patches[0].effective_mass));
+  CHECK(std::isfinite(slide->patches[0].contact_time));
+  CHECK(slide->patches[0].contact_time > 0);
+  CHECK(slide->load.forces.allFinite());
+
   // Bad inputs.
   ImpactInput empty;
   CHECK(make_impact_load(body.value(), empty).error().code == ErrorCode::InvalidArgument);

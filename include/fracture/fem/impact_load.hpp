@@ -80,7 +80,7 @@ struct ContactPatch {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< J / t_c (N)
   double projection_distance = 0;  ///< distance from the given point to the surface (m)
   double approach_speed = 0;       ///< normal approach speed used for t_c (m/s)
-  bool speed_from_impulse = false; ///< the speed was estimated as |J_n| / M* (no approaching velocity given)
+  bool speed_from_impulse = false; ///< the speed was estimated as |J_n| / M* (|J| / M* when J_n = 0): no approaching velocity given
   double effective_mass = 0;       ///< M*: the reduced mass at the contact point along the normal (kg)
   double effective_modulus = 0;    ///< E* (Pa)
   double radius_of_curvature = 0;  ///< the body's estimated local radius at the contact (m)
@@ -237,6 +237,9 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
     Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> f = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>::Zero(N, 3);
     double force_scale = 0;
     for (const Contact& contact : input.contacts) {
+      // A contact that transmitted nothing (an engine reports the joints of a whole manifold,
+      // some of them separating) loads nothing; another contact carries the impulse (checked above).
+      if (!(contact.impulse.squaredNorm() > 0)) continue;
       ContactPatch patch;
       const auto hit = surf.tree.closest(contact.point.template cast<Scalar>());
       if (hit.face < 0) return Error{ErrorCode::InternalError, "impact: the body has no surface"};
@@ -263,14 +266,17 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
       if (v_point > 0) {
         patch.approach_speed = v_point;
       } else {
-        patch.approach_speed = Jn / patch.effective_mass;
+        // No approach: the impulse gives the speed scale, its normal part or, for an impulse
+        // along the surface only (friction an engine reports without a normal impulse: ODE's
+        // absolute friction limit), all of it.
+        patch.approach_speed = (Jn > 0 ? Jn : contact.impulse.norm()) / patch.effective_mass;
         patch.speed_from_impulse = true;
       }
       if (input.contact_time > 0) {
         patch.contact_time = input.contact_time;
       } else {
         if (!(patch.approach_speed > 0))
-          return Error{ErrorCode::InvalidArgument, "impact: a contact has no normal impulse and no approach speed: "
+          return Error{ErrorCode::InvalidArgument, "impact: a contact has no approach speed (an infinite effective mass): "
                                                    "no Hertz contact time (set contact_time)"};
         patch.contact_time = hertz_contact_time(patch.effective_mass, E_star, patch.effective_radius, patch.approach_speed);
       }
