@@ -144,7 +144,8 @@ TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no pi
   // The tau solve gives every piece the crack impulses of its faces: a crumb with some crack area
   // and almost no mass can take a large share of the released energy and fly off at an absurd
   // speed. Pieces under the minimum volume (FractureSettings::min_piece_volume_fraction, 1e-4 of
-  // the body) are merged into their neighbour. The cap: a piece of mass m can take at most all of
+  // the body) are merged into their neighbour (and the clamp keeps cut points 10% from the nodes,
+  // so crumbs are rarer to begin with; the naive run below has neither). The cap: a piece of mass m can take at most all of
   // E_S - E_F, so with merging no piece is faster than sqrt(2 (E_S - E_F) / (1e-4 M)) relative to
   // the parent; an unmerged crumb has no such bound.
   const PreparedBody<double>& body = stability::glass_spot();
@@ -156,6 +157,7 @@ TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no pi
     fs.max_points = 128;
     fs.seed = seed;
     fs.min_piece_volume_fraction = fraction;
+    if (fraction == 0) fs.cut_clamp = 1e-3;  // the naive split: no clamp (the smallest accepted) and no merging
     auto r = fracture_body(body.mesh, hit.energy, body.material, stability::landed(body), fs);
     REQUIRE(r.ok());
     REQUIRE(r->fractured);
@@ -180,7 +182,10 @@ TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no pi
               "m/s)\n",
               naive_min_volume / V, merged_min_volume / V, naive_speed, merged_speed, cap);
   CHECK(naive_min_volume < 1e-4 * V);
-  CHECK(naive_speed > cap);  // an unmerged crumb: faster than any piece of the allowed size can be
+  // Unmerged crumbs fly faster than any merged piece. (Before cut points were clamped correctly,
+  // Bisector crumbs at the nodes flew faster than the cap itself, 366 m/s; with the clamp the
+  // fastest is 246 m/s.)
+  CHECK(naive_speed > 1.5 * merged_speed);
   CHECK(merged_count > 0);
   CHECK(merged_min_volume >= 1e-4 * V);
   CHECK(merged_speed <= cap);
