@@ -9,6 +9,7 @@ if(TARGET fracture::openvdb)
     fracture_tool/impact_command.cpp
     fracture_tool/fracture_command.cpp)
   target_include_directories(fracture_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(fracture_tool PROPERTIES UNITY_BUILD ${FRACTURE_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(fracture_tool PRIVATE fracture::openvdb CLI11::CLI11)
   # The tool factors with CHOLMOD when it is available (its Supernodal module is GPL; the
   # library itself never requires it).
@@ -36,6 +37,7 @@ if(TARGET fracture::openvdb AND (TARGET fracture::bullet OR TARGET fracture::ode
   add_library(drop_scene STATIC
     drop_benchmark/drop.cpp drop_benchmark/sweep.cpp drop_benchmark/engine_scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_mesh.cpp)
   target_include_directories(drop_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/drop_benchmark)
+  set_target_properties(drop_scene PROPERTIES UNITY_BUILD ${FRACTURE_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(drop_scene PUBLIC fracture::openvdb)
   if(TARGET fracture::cholmod)
     target_link_libraries(drop_scene PUBLIC fracture::cholmod)

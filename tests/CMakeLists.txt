@@ -5,6 +5,14 @@ include(Catch)
 set(FRACTURE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(FRACTURE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/assets")
 
+# Per-test time limit (a test's TIMEOUT property overrides ctest --timeout): the sanitized build
+# runs several times slower (ODE's convex contact about 15x), so it gets a longer one.
+if(FRACTURE_SANITIZE)
+  set(FRACTURE_TEST_TIMEOUT 3000)
+else()
+  set(FRACTURE_TEST_TIMEOUT 600)
+endif()
+
 # The Catch2 main is compiled once, alone (it is slow to compile).
 add_library(fracture_catch_main OBJECT catch_main.cpp)
 target_link_libraries(fracture_catch_main PUBLIC Catch2::Catch2)
@@ -12,13 +20,14 @@ target_link_libraries(fracture_catch_main PUBLIC Catch2::Catch2)
 function(fracture_add_test_executable name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:fracture_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${FRACTURE_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   target_compile_definitions(${name} PRIVATE
     FRACTURE_TEST_DATA_DIR="${FRACTURE_TEST_DATA_DIR}" FRACTURE_ASSETS_DIR="${FRACTURE_ASSETS_DIR}")
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
   endif()
   # --warn NoTests: a test whose name CTest mangled (e.g. a ";") fails instead of running nothing.
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT ${FRACTURE_TEST_TIMEOUT})
 endfunction()
 
 # Core: no optional dependency.
@@ -203,6 +212,6 @@ endif()
 foreach(example hello_bullet hello_ode)
   if(TARGET ${example})
     add_test(NAME example:${example} COMMAND ${example})
-    set_tests_properties(example:${example} PROPERTIES PASS_REGULAR_EXPRESSION "broke into [0-9]+ pieces" TIMEOUT 600)
+    set_tests_properties(example:${example} PROPERTIES PASS_REGULAR_EXPRESSION "broke into [0-9]+ pieces" TIMEOUT ${FRACTURE_TEST_TIMEOUT})
   endif()
 endforeach()

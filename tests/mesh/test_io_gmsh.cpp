@@ -226,7 +226,7 @@ $Elements
 $EndElements
 )msh";
 
-void expect_error(const std::string& path, ErrorCode code, const std::string& text) {
+void expect_gmsh_error(const std::string& path, ErrorCode code, const std::string& text) {
   auto r = read_gmsh(path);
   REQUIRE(!r.ok());
   CHECK(r.error().code == code);
@@ -313,23 +313,23 @@ TEST_CASE("read_gmsh errors name the file", "[mesh][io][gmsh]") {
   const std::string h22(kHeader22), h41(kHeader41);
 
   SECTION("missing, empty, not Gmsh") {
-    expect_error(dir.file("none.msh"), ErrorCode::FileNotFound, "no such file");
-    expect_error(dir.write("empty.msh", ""), ErrorCode::EmptyFile, "is empty");
-    expect_error(dir.write("text.msh", "hello\n"), ErrorCode::ParseError, "line 1: not a Gmsh file");
+    expect_gmsh_error(dir.file("none.msh"), ErrorCode::FileNotFound, "no such file");
+    expect_gmsh_error(dir.write("empty.msh", ""), ErrorCode::EmptyFile, "is empty");
+    expect_gmsh_error(dir.write("text.msh", "hello\n"), ErrorCode::ParseError, "line 1: not a Gmsh file");
   }
   SECTION("unsupported versions and encodings") {
-    expect_error(dir.write("bin.msh", "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n"),
+    expect_gmsh_error(dir.write("bin.msh", "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n"),
                  ErrorCode::UnsupportedFormat, "binary");
-    expect_error(dir.write("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n"), ErrorCode::UnsupportedFormat,
+    expect_gmsh_error(dir.write("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n"), ErrorCode::UnsupportedFormat,
                  "MSH version 4 is not supported");
-    expect_error(dir.write("v1.msh", "$NOD\n1\n1 0 0 0\n$ENDNOD\n"), ErrorCode::UnsupportedFormat, "MSH 1.0");
+    expect_gmsh_error(dir.write("v1.msh", "$NOD\n1\n1 0 0 0\n$ENDNOD\n"), ErrorCode::UnsupportedFormat, "MSH 1.0");
   }
   SECTION("elements other than linear tets") {
-    expect_error(dir.write("tet10_22.msh", h22 + nodes22 + "$Elements\n1\n1 11 2 0 1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
+    expect_gmsh_error(dir.write("tet10_22.msh", h22 + nodes22 + "$Elements\n1\n1 11 2 0 1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
                  ErrorCode::UnsupportedFormat, "line 13: element type 11 (10-node second-order tetrahedron)");
-    expect_error(dir.write("tet10_41.msh", h41 + nodes41 + "$Elements\n1 1 1 1\n3 1 11 1\n1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
+    expect_gmsh_error(dir.write("tet10_41.msh", h41 + nodes41 + "$Elements\n1 1 1 1\n3 1 11 1\n1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
                  ErrorCode::UnsupportedFormat, "second-order tetrahedron");
-    expect_error(dir.write("hex.msh", h22 + nodes22 + "$Elements\n1\n1 5 2 0 1 1 2 3 4 1 2 3 4\n$EndElements\n"),
+    expect_gmsh_error(dir.write("hex.msh", h22 + nodes22 + "$Elements\n1\n1 5 2 0 1 1 2 3 4 1 2 3 4\n$EndElements\n"),
                  ErrorCode::UnsupportedFormat, "8-node hexahedron");
   }
   SECTION("truncated files") {
@@ -340,33 +340,33 @@ TEST_CASE("read_gmsh errors name the file", "[mesh][io][gmsh]") {
       const std::string text = fracture_test::read_all(full);
       // Cut in the middle of $Elements, at a line end: fewer tets than announced.
       const size_t cut = text.find('\n', text.find("$Elements") + 40);
-      expect_error(dir.write("cut.msh", text.substr(0, cut + 1)), ErrorCode::TruncatedFile, "is truncated");
+      expect_gmsh_error(dir.write("cut.msh", text.substr(0, cut + 1)), ErrorCode::TruncatedFile, "is truncated");
       // Cut after $Nodes: no $Elements at all.
       const size_t nodes_end = text.find("$EndNodes\n") + 10;
-      expect_error(dir.write("noelem.msh", text.substr(0, nodes_end)), ErrorCode::TruncatedFile, "no $Elements");
+      expect_gmsh_error(dir.write("noelem.msh", text.substr(0, nodes_end)), ErrorCode::TruncatedFile, "no $Elements");
     }
-    expect_error(dir.write("early.msh", h22 + "$Nodes\n5\n1 0 0 0\n$EndNodes\n" + tet22), ErrorCode::TruncatedFile,
+    expect_gmsh_error(dir.write("early.msh", h22 + "$Nodes\n5\n1 0 0 0\n$EndNodes\n" + tet22), ErrorCode::TruncatedFile,
                  "announces 5 nodes but $EndNodes comes after 1");
-    expect_error(dir.write("huge.msh", h22 + "$Nodes\n1000000000\n1 0 0 0\n$EndNodes\n"), ErrorCode::TruncatedFile,
+    expect_gmsh_error(dir.write("huge.msh", h22 + "$Nodes\n1000000000\n1 0 0 0\n$EndNodes\n"), ErrorCode::TruncatedFile,
                  "announces 1000000000 nodes but only");
-    expect_error(dir.write("open.msh", h22 + nodes22 + tet22 + "$Comments\nabc\n"), ErrorCode::TruncatedFile,
+    expect_gmsh_error(dir.write("open.msh", h22 + nodes22 + tet22 + "$Comments\nabc\n"), ErrorCode::TruncatedFile,
                  "section $Comments opened on line 15 is not closed");
   }
   SECTION("parse errors give the line") {
-    expect_error(dir.write("coord.msh", h22 + "$Nodes\n2\n1 0 0 0\n2 1 zero 0\n$EndNodes\n" + tet22),
+    expect_gmsh_error(dir.write("coord.msh", h22 + "$Nodes\n2\n1 0 0 0\n2 1 zero 0\n$EndNodes\n" + tet22),
                  ErrorCode::ParseError, "line 7: cannot parse coordinate 'zero'");
-    expect_error(dir.write("extra.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 4\n2 4 2 0 1 1 2 3 4\n$EndElements\n"),
+    expect_gmsh_error(dir.write("extra.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 4\n2 4 2 0 1 1 2 3 4\n$EndElements\n"),
                  ErrorCode::ParseError, "line 14: expected $EndElements");
-    expect_error(dir.write("dup.msh", h22 + "$Nodes\n2\n1 0 0 0\n1 1 0 0\n$EndNodes\n" + tet22), ErrorCode::ParseError,
+    expect_gmsh_error(dir.write("dup.msh", h22 + "$Nodes\n2\n1 0 0 0\n1 1 0 0\n$EndNodes\n" + tet22), ErrorCode::ParseError,
                  "line 7: node tag 1 appears twice");
   }
   SECTION("invalid meshes") {
-    expect_error(dir.write("tag.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 8\n$EndElements\n"),
+    expect_gmsh_error(dir.write("tag.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 8\n$EndElements\n"),
                  ErrorCode::IndexOutOfRange, "line 13: tetrahedron references node 8, which is not in $Nodes");
-    expect_error(dir.write("nan.msh", h41 + "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\nnan 1 0\n0 0 1\n$EndNodes\n" +
+    expect_gmsh_error(dir.write("nan.msh", h41 + "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\nnan 1 0\n0 0 1\n$EndNodes\n" +
                                           "$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n"),
                  ErrorCode::NonFiniteValue, "first: node 2");
-    expect_error(dir.write("notets.msh", h22 + nodes22 + "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n"),
+    expect_gmsh_error(dir.write("notets.msh", h22 + nodes22 + "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n"),
                  ErrorCode::EmptyFile, "contains no tetrahedra");
   }
 }

@@ -15,7 +15,7 @@ using fracture::write_vtk;
 using fracture_test::TempDir;
 
 namespace {
-void expect_error(const std::string& path, ErrorCode code, const std::string& text) {
+void expect_vtk_error(const std::string& path, ErrorCode code, const std::string& text) {
   auto r = read_vtk(path);
   REQUIRE(!r.ok());
   CHECK(r.error().code == code);
@@ -208,20 +208,20 @@ TEST_CASE("read_vtk errors name the file", "[mesh][io][vtk]") {
   TempDir dir;
   const std::string cells = "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n10\n";
   SECTION("missing, empty, not VTK") {
-    expect_error(dir.file("none.vtk"), ErrorCode::FileNotFound, "no such file");
-    expect_error(dir.write("empty.vtk", "\n"), ErrorCode::EmptyFile, "is empty");
-    expect_error(dir.write("text.vtk", "hello\n"), ErrorCode::ParseError, "line 1: not a legacy VTK file");
+    expect_vtk_error(dir.file("none.vtk"), ErrorCode::FileNotFound, "no such file");
+    expect_vtk_error(dir.write("empty.vtk", "\n"), ErrorCode::EmptyFile, "is empty");
+    expect_vtk_error(dir.write("text.vtk", "hello\n"), ErrorCode::ParseError, "line 1: not a legacy VTK file");
   }
   SECTION("unsupported content") {
-    expect_error(dir.write("bin.vtk", "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\n"),
+    expect_vtk_error(dir.write("bin.vtk", "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\n"),
                  ErrorCode::UnsupportedFormat, "binary VTK");
-    expect_error(dir.write("poly.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n"),
+    expect_vtk_error(dir.write("poly.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n"),
                  ErrorCode::UnsupportedFormat, "DATASET POLYDATA");
-    expect_error(dir.write("v6.vtk", "# vtk DataFile Version 6.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"),
+    expect_vtk_error(dir.write("v6.vtk", "# vtk DataFile Version 6.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"),
                  ErrorCode::UnsupportedFormat, "version 6");
-    expect_error(dir.write("tri.vtk", kHead + kPoints + "CELLS 2 9\n4 0 1 2 3\n3 1 2 3\nCELL_TYPES 2\n10\n5\n"),
+    expect_vtk_error(dir.write("tri.vtk", kHead + kPoints + "CELLS 2 9\n4 0 1 2 3\n3 1 2 3\nCELL_TYPES 2\n10\n5\n"),
                  ErrorCode::UnsupportedFormat, "cell 1 has 3 nodes");
-    expect_error(dir.write("quad.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n9\n"),
+    expect_vtk_error(dir.write("quad.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n9\n"),
                  ErrorCode::UnsupportedFormat, "cell 1 has VTK type 9");
   }
   SECTION("truncated files") {
@@ -230,29 +230,29 @@ TEST_CASE("read_vtk errors name the file", "[mesh][io][vtk]") {
     const std::string full = dir.file("full.vtk");
     REQUIRE(write_vtk(full, grid, {{"s", s, {}}}).ok());
     const std::string text = fracture_test::read_all(full);
-    expect_error(dir.write("cut_points.vtk", text.substr(0, text.find("CELLS") - 20)), ErrorCode::TruncatedFile,
+    expect_vtk_error(dir.write("cut_points.vtk", text.substr(0, text.find("CELLS") - 20)), ErrorCode::TruncatedFile,
                  "announces 81 point coordinates");
-    expect_error(dir.write("cut_cells.vtk", text.substr(0, text.find("CELL_TYPES") - 15)), ErrorCode::TruncatedFile,
+    expect_vtk_error(dir.write("cut_cells.vtk", text.substr(0, text.find("CELL_TYPES") - 15)), ErrorCode::TruncatedFile,
                  "announces 48 cells");
-    expect_error(dir.write("cut_data.vtk", text.substr(0, text.size() - 30)), ErrorCode::TruncatedFile,
+    expect_vtk_error(dir.write("cut_data.vtk", text.substr(0, text.size() - 30)), ErrorCode::TruncatedFile,
                  "values of 's'");
-    expect_error(dir.write("no_types.vtk", text.substr(0, text.find("CELL_TYPES"))), ErrorCode::TruncatedFile,
+    expect_vtk_error(dir.write("no_types.vtk", text.substr(0, text.find("CELL_TYPES"))), ErrorCode::TruncatedFile,
                  "no CELL_TYPES");
-    expect_error(dir.write("huge.vtk", kHead + "POINTS 2000000000 double\n0 0 0\n"), ErrorCode::TruncatedFile,
+    expect_vtk_error(dir.write("huge.vtk", kHead + "POINTS 2000000000 double\n0 0 0\n"), ErrorCode::TruncatedFile,
                  "announces 2000000000 points but only");
   }
   SECTION("parse errors give the line") {
-    expect_error(dir.write("coord.vtk", kHead + "POINTS 3 double\n0 0 0\n1 0 0\n0 x 0\n"), ErrorCode::ParseError,
+    expect_vtk_error(dir.write("coord.vtk", kHead + "POINTS 3 double\n0 0 0\n1 0 0\n0 x 0\n"), ErrorCode::ParseError,
                  "line 8: cannot parse 'x' in point coordinates");
-    expect_error(dir.write("keyword.vtk", kHead + kPoints + cells + "BOGUS 3\n"), ErrorCode::ParseError,
+    expect_vtk_error(dir.write("keyword.vtk", kHead + kPoints + cells + "BOGUS 3\n"), ErrorCode::ParseError,
                  "line 17: unknown keyword 'BOGUS'");
-    expect_error(dir.write("count.vtk", kHead + kPoints + cells + "CELL_DATA 3\nSCALARS a double\nLOOKUP_TABLE default\n1 2 3\n"),
+    expect_vtk_error(dir.write("count.vtk", kHead + kPoints + cells + "CELL_DATA 3\nSCALARS a double\nLOOKUP_TABLE default\n1 2 3\n"),
                  ErrorCode::ParseError, "cell array 'a' has 3 items for 2 cells");
   }
   SECTION("invalid meshes") {
-    expect_error(dir.write("range.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 5\nCELL_TYPES 2\n10\n10\n"),
+    expect_vtk_error(dir.write("range.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 5\nCELL_TYPES 2\n10\n10\n"),
                  ErrorCode::IndexOutOfRange, "first: tet 1 references node 5");
-    expect_error(dir.write("inf.vtk", kHead + "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 inf\n1 1 1\n" + cells),
+    expect_vtk_error(dir.write("inf.vtk", kHead + "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 inf\n1 1 1\n" + cells),
                  ErrorCode::NonFiniteValue, "first: node 3");
   }
 }
