@@ -21,9 +21,9 @@ option(FRACTURE_WITH_ODE "Build the ODE adapter fracture::ode" ON)
 option(FRACTURE_REQUIRE_ALL_BACKENDS "A missing optional dependency is a configure error" OFF)
 option(FRACTURE_INSTALL "Generate the install rules" ${FRACTURE_TOP_LEVEL})
 option(FRACTURE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs Clang)" OFF)
-# The headers instantiate the whole pipeline in every file that uses it (parsing OpenVDB, Boost
-# and Eigen alone takes ~25 s a file): the multi-file test executables and tools build as one
-# file each (CMake unity build), which about halves the suite's build time.
+# The headers instantiate the whole pipeline in every file that uses it, and parsing OpenVDB,
+# Boost and Eigen alone takes ~25 s a file: the project's multi-file test executables and tools
+# build as one file each (CMake unity build), so each pays that once.
 option(FRACTURE_UNITY_BUILD "Build the project's own multi-file tests and tools as unity builds" ${FRACTURE_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
