@@ -176,12 +176,17 @@ add_subdirectory(stability)
 
 # drop_benchmark: the main job. The reference drop's hash is pinned: the same inputs and seed
 # must give the same pieces (update the pin only for an intended change of the pieces).
+# CHOLMOD's supernodal factorization calls the BLAS, and OpenBLAS picks its kernels by CPU and
+# splits work by its thread count: the last bits of the solve, and so the pieces of this chaotic
+# drop, differ between an AMD EPYC (Haswell kernels), an AVX-512 Intel and one thread. The drop
+# tests pin both (Prescott kernels run on every x86-64), so the pinned hash holds on any machine.
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
       -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
+    set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
-  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"b9e3313595e91cf1\"")
+  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"69f518fe20304b62\"")
   drop_test(gentle_drop 0 "\"fractured\": false.*\"pieces\": 1," --height 0.02 --seconds 1 --tets 2000)
   drop_test(unknown_material 2 "\"error\": \"unknown material 'cheese'" --material cheese)
   drop_test(open_mesh 2 "\"error\": \".*stanford-bunny.obj.* is open" --mesh ${FRACTURE_TEST_DATA_DIR}/stanford-bunny.obj)
@@ -204,7 +209,7 @@ if(TARGET drop_benchmark)
     endif()
     add_test(NAME drop:pictures COMMAND drop_pictures_tests --warn NoTests)
     set_tests_properties(drop:pictures PROPERTIES FIXTURES_REQUIRED drop_render)
-    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"b9e3313595e91cf1\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference --render-size 320 180)
+    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"69f518fe20304b62\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference --render-size 320 180)
   endif()
 endif()
 
