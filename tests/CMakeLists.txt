@@ -178,8 +178,9 @@ add_subdirectory(stability)
 # must give the same pieces (update the pin only for an intended change of the pieces).
 # CHOLMOD's supernodal factorization calls the BLAS, and OpenBLAS picks its kernels by CPU and
 # splits work by its thread count: the last bits of the solve, and so the pieces of this chaotic
-# drop, differ between an AMD EPYC (Haswell kernels), an AVX-512 Intel and one thread. The drop
-# tests pin both (Prescott kernels run on every x86-64), so the pinned hash holds on any machine.
+# drop, differ between machines (an AMD EPYC's Haswell kernels gave another hash than the
+# earlier machine's) and with one thread. The drop tests pin both (Prescott kernels run on every
+# x86-64), so the pinned hash does not depend on the CPU or its core count.
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
