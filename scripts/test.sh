@@ -23,7 +23,9 @@ echo "test.sh: Release build + suite: $((t1 - t0)) s"
 # the sanitized adapter libraries; the Release run above covers it.
 if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON -DFRACTURE_BUILD_BENCH=OFF >/dev/null
+    -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON -DFRACTURE_BUILD_BENCH=OFF -DFRACTURE_UNITY_BUILD=OFF >/dev/null
+  # No unity build here: CMake's Makefiles build several --target goals one after another, and a
+  # unity test executable is one file, so the eight would compile one at a time.
   # The executables run clean under the sanitizers so far (the rest - pipeline, world/conformance,
   # stability, the CLI tests - have not been run under them yet; issue 8).
   asan_tests=(fracture_tests fracture_tests_fem fracture_tests_openvdb fracture_tests_bullet fracture_tests_ode
