@@ -25,6 +25,8 @@ option(FRACTURE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs Clang
 # Boost and Eigen alone takes ~25 s a file: the project's multi-file test executables and tools
 # build as one file each (CMake unity build), so each pays that once.
 option(FRACTURE_UNITY_BUILD "Build the project's own multi-file tests and tools as unity builds" ${FRACTURE_TOP_LEVEL})
+# ... and they link fracture::compiled, which compiles the double pipeline once for all of them.
+option(FRACTURE_COMPILED "Build fracture::compiled (the double pipeline compiled once) and link the project's tests and tools to it" ${FRACTURE_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FractureDependencies)
@@ -57,6 +59,37 @@ if(FRACTURE_HAVE_OPENVDB)
   target_compile_definitions(fracture_openvdb INTERFACE FRACTURE_HAS_OPENVDB=1)
   list(APPEND FRACTURE_COMPONENTS openvdb)
 endif()
+# fracture::compiled: the double pipeline compiled once (include/fracture/detail/compiled_lib.hpp)
+# instead of in every file that includes it. It builds with every component this build has, and
+# passes them on, so FRACTURE_HAS_CHOLMOD is the same in the library and in its users' files.
+if(FRACTURE_COMPILED)
+  add_library(fracture_compiled STATIC src/compiled_mesh.cpp src/compiled_fem.cpp src/compiled_fracture.cpp src/compiled_system.cpp)
+  add_library(fracture::compiled ALIAS fracture_compiled)
+  set_target_properties(fracture_compiled PROPERTIES EXPORT_NAME compiled)
+  target_link_libraries(fracture_compiled PUBLIC fracture)
+  target_compile_definitions(fracture_compiled PUBLIC FRACTURE_COMPILED_LIB=1)
+  set(FRACTURE_COMPILED_WITH "")  # its components, which an installed fracture::compiled needs too
+  foreach(component cholmod openvdb)
+    if(TARGET fracture_${component})
+      target_link_libraries(fracture_compiled PUBLIC fracture_${component})
+      list(APPEND FRACTURE_COMPILED_WITH ${component})
+    endif()
+  endforeach()
+  if(TARGET fracture_openvdb)
+    target_sources(fracture_compiled PRIVATE src/compiled_openvdb.cpp)
+  endif()
+  list(APPEND FRACTURE_COMPONENTS compiled)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(fracture_compiled PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
+endif()
+# The project's own tests, tools and benchmarks link fracture::compiled when it is built.
+function(fracture_use_compiled target)
+  if(TARGET fracture_compiled)
+    target_link_libraries(${target} ${ARGN} fracture_compiled)
+  endif()
+endfunction()
+
 # Engine adapters: compiled libraries (fracture::bullet, fracture::ode), each in its directory.
 add_subdirectory(adapters)
 

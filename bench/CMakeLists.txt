@@ -5,6 +5,7 @@ function(fracture_add_bench name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(${name} PRIVATE CLI11::CLI11)
+  fracture_use_compiled(${name} PRIVATE)
   target_compile_definitions(${name} PRIVATE FRACTURE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 endfunction()
 

@@ -15,7 +15,7 @@ command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get ins
 # Only the core is needed: no optional backend, no tests.
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DFRACTURE_BUILD_FUZZERS=ON -DFRACTURE_BUILD_TESTS=OFF -DFRACTURE_BUILD_EXAMPLES=OFF -DFRACTURE_BUILD_BENCH=OFF \
-  -DFRACTURE_INSTALL=OFF -DFRACTURE_WITH_CHOLMOD=OFF -DFRACTURE_WITH_OPENVDB=OFF -DFRACTURE_WITH_BULLET=OFF \
+  -DFRACTURE_INSTALL=OFF -DFRACTURE_COMPILED=OFF -DFRACTURE_WITH_CHOLMOD=OFF -DFRACTURE_WITH_OPENVDB=OFF -DFRACTURE_WITH_BULLET=OFF \
   -DFRACTURE_WITH_ODE=OFF -DFRACTURE_REQUIRE_ALL_BACKENDS=OFF >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz --parallel "$jobs" --target $targets

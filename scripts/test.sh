@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set up, build, run the whole CTest suite (unit, physics, install test) in Release;
 # then the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan); then
-# each libFuzzer target of fuzz/ briefly (scripts/fuzz.sh, build-fuzz).
+# each libFuzzer target of fuzz/ briefly (scripts/fuzz.sh, build-fuzz). Prints each stage's time.
 #   FRACTURE_TEST_SANITIZE=0 / FRACTURE_TEST_FUZZ=0 skip the second and third parts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,29 +15,26 @@ bash scripts/build.sh
 t1=$(stamp)
 echo "test.sh: Release build + suite: $((t1 - t0)) s"
 
-# 2. ASan + UBSan: the core, FEM, mesher, both engine adapters and the bad-input suites. -O1 keeps it fast enough;
-# NDEBUG as in Release (the behaviour under test is the Release one). Any UB aborts
-# (-fno-sanitize-recover=undefined); leaks fail the test that made them (LeakSanitizer, on by
-# default with ASan on x86_64 Linux). install_consumer is left out: it builds a consumer project
-# against the installed package with the consumer's own (unsanitized) flags, which cannot link
-# the sanitized adapter libraries; the Release run above covers it.
+# 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), every test
+# but install_consumer: it builds a consumer project against the installed package with the
+# consumer's own unsanitized flags, which cannot link the sanitized libraries (the Release run
+# above covers it). Clang: it compiles this code 1.5x faster than GCC under the sanitizers. -O1
+# keeps the run fast enough; NDEBUG as in Release (the behaviour under test is the Release one).
+# Any UB aborts (-fno-sanitize-recover=undefined); leaks fail the test that made them
+# (LeakSanitizer, on by default with ASan on x86_64 Linux).
 if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON -DFRACTURE_BUILD_BENCH=OFF -DFRACTURE_UNITY_BUILD=OFF >/dev/null
-  # No unity build here: CMake's Makefiles build several --target goals one after another, and a
-  # unity test executable is one file, so the eight would compile one at a time.
-  # These eight executables. The rest (pipeline, world/conformance, stability, the CLI tests and
-  # examples) ran clean under the sanitizers outside CI (231/231, 2026-12-12), but building them
-  # sanitized adds about half an hour on two cores, which CI's time cannot hold yet (issue 8).
-  asan_tests=(fracture_tests fracture_tests_fem fracture_tests_openvdb fracture_tests_bullet fracture_tests_ode
-              fracture_tests_reliability fracture_tests_reliability_scale fracture_tests_reliability_engines)
-  cmake --build build-asan --parallel "$jobs" --target "${asan_tests[@]}"
+  cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON \
+    -DFRACTURE_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan --parallel "$jobs"
+  t_built=$(stamp)
+  echo "test.sh: sanitizer build: $((t_built - t1)) s"
   export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
-  (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 -R "^($(IFS='|'; echo "${asan_tests[*]}")):")
+  (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 -E '^install_consumer$')
   t2=$(stamp)
-  echo "test.sh: sanitizer build + suite: $((t2 - t1)) s"
+  echo "test.sh: sanitizer suite: $((t2 - t_built)) s"
 fi
 
 # 3. Fuzzing: each target about 10 s from its seed corpus (about a minute in all).

@@ -17,9 +17,15 @@ endif()
 add_library(fracture_catch_main OBJECT catch_main.cpp)
 target_link_libraries(fracture_catch_main PUBLIC Catch2::Catch2)
 
+# HEADER_ONLY: the executable instantiates the pipeline from the headers, as a header-only user
+# does, instead of linking fracture::compiled (the core's suites, so both ways are tested).
 function(fracture_add_test_executable name)
-  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:fracture_catch_main>)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "HEADER_ONLY" "" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:fracture_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  if(NOT arg_HEADER_ONLY)
+    fracture_use_compiled(${name} PRIVATE)
+  endif()
   set_target_properties(${name} PROPERTIES UNITY_BUILD ${FRACTURE_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   target_compile_definitions(${name} PRIVATE
     FRACTURE_TEST_DATA_DIR="${FRACTURE_TEST_DATA_DIR}" FRACTURE_ASSETS_DIR="${FRACTURE_ASSETS_DIR}")
@@ -31,7 +37,7 @@ function(fracture_add_test_executable name)
 endfunction()
 
 # Core: no optional dependency.
-fracture_add_test_executable(fracture_tests
+fracture_add_test_executable(fracture_tests HEADER_ONLY
   mesh/test_tet_mesh.cpp
   mesh/test_stuffing.cpp
   split/test_tet_split.cpp
@@ -180,14 +186,21 @@ add_subdirectory(stability)
 # splits work by its thread count: the last bits of the solve, and so the pieces of this chaotic
 # drop, differ between machines (an AMD EPYC's Haswell kernels gave another hash than the
 # earlier machine's) and with one thread. The drop tests pin both (Prescott kernels run on every
-# x86-64), so the pinned hash does not depend on the CPU or its core count.
+# x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
+# changes the last bits (Clang 14 and GCC 12 give different pieces from the same source), so each
+# compiler the project is tested with has its pin: GCC for Release, Clang for the sanitized build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(FRACTURE_REFERENCE_HASH db7fd6df3b85c767)
+else()
+  set(FRACTURE_REFERENCE_HASH 69f518fe20304b62)
+endif()
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
       -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
     set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
-  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"69f518fe20304b62\"")
+  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
   drop_test(gentle_drop 0 "\"fractured\": false.*\"pieces\": 1," --height 0.02 --seconds 1 --tets 2000)
   drop_test(unknown_material 2 "\"error\": \"unknown material 'cheese'" --material cheese)
   drop_test(open_mesh 2 "\"error\": \".*stanford-bunny.obj.* is open" --mesh ${FRACTURE_TEST_DATA_DIR}/stanford-bunny.obj)
@@ -210,7 +223,7 @@ if(TARGET drop_benchmark)
     endif()
     add_test(NAME drop:pictures COMMAND drop_pictures_tests --warn NoTests)
     set_tests_properties(drop:pictures PROPERTIES FIXTURES_REQUIRED drop_render)
-    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"69f518fe20304b62\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference --render-size 320 180)
+    drop_test(reference_hash_rendered 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"" --render ${CMAKE_CURRENT_BINARY_DIR}/drop_render_reference --render-size 320 180)
   endif()
 endif()
 

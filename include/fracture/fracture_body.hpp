@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
 #include "fracture/energy/strain_energy.hpp"
 #include "fracture/fem/mass_properties.hpp"
@@ -334,3 +335,11 @@ std::uint64_t hash_pieces(const FractureResult<Scalar>& r) {
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&, const Material&,
+    const RigidMotion<double>&, const FractureSettings&);
+FRACTURE_EXTERN_TEMPLATE_FRACTURE std::uint64_t hash_pieces<double>(const FractureResult<double>&);
+}  // namespace fracture
+#endif

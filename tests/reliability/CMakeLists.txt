@@ -1,6 +1,6 @@
 # Bad input at every stage (issue 8): each case asserts its own clear error, never a crash or NaN.
 # Core (no optional dependency): files of every format, materials, impacts, FractureSystem.
-fracture_add_test_executable(fracture_tests_reliability
+fracture_add_test_executable(fracture_tests_reliability HEADER_ONLY
   test_bad_files.cpp
   test_bad_physics.cpp
 )

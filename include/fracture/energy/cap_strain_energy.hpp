@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/impact_load.hpp"
 #include "fracture/fem/prepared_body.hpp"
 
@@ -62,3 +63,9 @@ double body_kinetic_energy_loss(const PreparedBody<Scalar>& body, const ImpactIn
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM double body_kinetic_energy_loss<double>(const PreparedBody<double>&, const ImpactInput&);
+}  // namespace fracture
+#endif

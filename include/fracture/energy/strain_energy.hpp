@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/elastic_forces.hpp"
 #include "fracture/fem/prepared_body.hpp"
 #include "fracture/fem/quasi_static_solve.hpp"
@@ -100,3 +101,11 @@ Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, con
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const TetMesh<double>&, const TetElements<double>&, const NodalMatrix<double>&,
+    const std::vector<TetElements<double>::Matrix3>*);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const PreparedBody<double>&, const ImpactSolution<double>&);
+}  // namespace fracture
+#endif

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/elastic_forces.hpp"
 #include "fracture/mesh/closest_point.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
@@ -75,3 +76,9 @@ BoundarySurface<Scalar> make_boundary_surface(const TetMesh<Scalar>& mesh) {
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM BoundarySurface<double> make_boundary_surface<double>(const TetMesh<double>&);
+}  // namespace fracture
+#endif

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/dof_map.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/result.hpp"
@@ -62,3 +63,9 @@ Result<Support321<Scalar>> choose_support(const TetMesh<Scalar>& mesh, const Eig
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<Support321<double>> choose_support<double>(const TetMesh<double>&, const Eigen::Vector3d&, std::array<int, 3>);
+}  // namespace fracture
+#endif

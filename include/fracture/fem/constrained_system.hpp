@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
 #include "fracture/fem/dof_map.hpp"
 #include "fracture/fem/stiffness_assembly.hpp"
@@ -80,3 +81,10 @@ Result<ConstrainedSystem<Scalar>> make_constrained_system(const TetMesh<Scalar>&
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ConstrainedSystem<double>> make_constrained_system<double>(const TetMesh<double>&, const TetElements<double>&, DofMap<double>,
+    const SolverSettings&, bool);
+}  // namespace fracture
+#endif

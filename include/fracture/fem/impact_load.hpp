@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/elastic_forces.hpp"
 #include "fracture/fem/hertz_contact.hpp"
 #include "fracture/fem/material.hpp"
@@ -417,3 +418,9 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactLoad<double>> make_impact_load<double>(const PreparedBody<double>&, const ImpactInput&, const ImpactLoadSettings&);
+}  // namespace fracture
+#endif

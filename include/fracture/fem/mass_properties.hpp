@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/mesh/tri_mesh.hpp"
 
@@ -97,3 +98,10 @@ MassProperties<Scalar> surface_mass_properties(const TriMesh<Scalar>& surface, d
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM MassProperties<double> mass_properties<double>(const TetMesh<double>&, double);
+FRACTURE_EXTERN_TEMPLATE_FEM MassProperties<double> surface_mass_properties<double>(const TriMesh<double>&, double);
+}  // namespace fracture
+#endif

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/boundary_surface.hpp"
 #include "fracture/fem/choose_support.hpp"
 #include "fracture/fem/constrained_system.hpp"
@@ -126,3 +127,9 @@ Result<PreparedBody<Scalar>> prepare_body(const TetMesh<Scalar>& mesh, const Mat
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<PreparedBody<double>> prepare_body<double>(const TetMesh<double>&, const Material&, const PrepareSettings&);
+}  // namespace fracture
+#endif

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/constrained_system.hpp"
 #include "fracture/fem/elastic_forces.hpp"
 #include "fracture/fem/impact_load.hpp"
@@ -363,3 +364,9 @@ Result<ImpactSolution<Scalar>> solve_impact(const PreparedBody<Scalar>& body, co
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactSolution<double>> solve_impact<double>(const PreparedBody<double>&, const NodalLoad<double>&, const SolveSettings&);
+}  // namespace fracture
+#endif

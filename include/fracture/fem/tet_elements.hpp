@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/material.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/result.hpp"
@@ -168,3 +169,10 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> lumped_masses(const TetMesh<Scalar>& me
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<TetElements<double>> compute_tet_elements<double>(const TetMesh<double>&, const Material&);
+FRACTURE_EXTERN_TEMPLATE_FEM Eigen::VectorXd lumped_masses<double>(const TetMesh<double>&, const TetElements<double>&, double);
+}  // namespace fracture
+#endif

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/mesh/detail/disjoint_sets.hpp"
 #include "fracture/mesh/detail/text_io.hpp"
 #include "fracture/mesh/tri_mesh.hpp"
@@ -324,3 +325,11 @@ Result<TriMesh<Scalar>> prepare_closed_surface(const TriMesh<Scalar>& mesh, cons
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_MESH detail::SurfaceAnalysis detail::analyze_surface<double>(const TriMesh<double>&);
+FRACTURE_EXTERN_TEMPLATE_MESH SurfaceReport check_surface<double>(const TriMesh<double>&);
+FRACTURE_EXTERN_TEMPLATE_MESH Result<TriMesh<double>> prepare_closed_surface<double>(const TriMesh<double>&, const std::string&, SurfaceReport*);
+}  // namespace fracture
+#endif

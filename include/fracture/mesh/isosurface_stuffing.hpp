@@ -355,12 +355,11 @@ class IsosurfaceStuffer {
 
   void stuff_tet(const std::array<LatticeCoord, 4>& coord) {
     std::array<int, 4> id{}, s{};
-    int np = 0, nz = 0, nm = 0;
+    int np = 0, nm = 0;  // nodes inside and outside (the rest lie on the surface)
     for (int q = 0; q < 4; ++q) {
       id[static_cast<size_t>(q)] = index(coord[static_cast<size_t>(q)]);
       s[static_cast<size_t>(q)] = sign(phi_[static_cast<size_t>(id[static_cast<size_t>(q)])]);
       np += s[static_cast<size_t>(q)] > 0;
-      nz += s[static_cast<size_t>(q)] == 0;
       nm += s[static_cast<size_t>(q)] < 0;
     }
     // No inside node: nothing to fill. This includes tets with all four nodes warped onto

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/mesh/detail/disjoint_sets.hpp"
 #include "fracture/mesh/detail/text_io.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
@@ -255,3 +256,10 @@ Result<TetMesh<Scalar>> make_tet_mesh(typename TetMesh<Scalar>::Nodes nodes, typ
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_MESH Result<TetMesh<double>> detail::make_tet_mesh_impl<double>(TetMesh<double>::Nodes, TetMesh<double>::Tets, TetMeshReport*,
+    const std::string&);
+}  // namespace fracture
+#endif

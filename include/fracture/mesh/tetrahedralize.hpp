@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
 #include "fracture/mesh/check_surface.hpp"
 #include "fracture/mesh/closest_point.hpp"
@@ -159,3 +160,10 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_OPENVDB Result<TetMesh<double>> tetrahedralize<double>(const TriMesh<double>&, const TetrahedralizeSettings&, TetrahedralizeReport*,
+    const std::string&);
+}  // namespace fracture
+#endif

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/sampling/rng.hpp"
 
@@ -183,3 +184,9 @@ ConvexParts<Scalar> convex_parts(const TetMesh<Scalar>& mesh, const ConvexPartsS
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FRACTURE ConvexParts<double> convex_parts<double>(const TetMesh<double>&, const ConvexPartsSettings&);
+}  // namespace fracture
+#endif

@@ -7,6 +7,7 @@
 #include <string>
 #include <type_traits>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/solve/eigen_ldlt_solver.hpp"
 #include "fracture/solve/linear_solver.hpp"
 #include "fracture/solve/pcg_solver.hpp"
@@ -74,3 +75,9 @@ inline Result<SolverBackend> solver_backend_by_name(const std::string& name) {
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FEM Result<std::unique_ptr<LinearSolver<double>>> make_linear_solver<double>(const SolverSettings&);
+}  // namespace fracture
+#endif

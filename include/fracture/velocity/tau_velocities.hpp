@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/fem/mass_properties.hpp"
 #include "fracture/mesh/tri_mesh.hpp"
 
@@ -90,3 +91,11 @@ TauVelocities<Scalar> tau_velocities(const std::vector<const TriMesh<Scalar>*>& 
 }
 
 }  // namespace fracture
+
+#if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
+namespace fracture {
+FRACTURE_EXTERN_TEMPLATE_FRACTURE TauVelocities<double> tau_velocities<double>(const std::vector<const TriMesh<double>*>&, const std::vector<const std::vector<int>*>&,
+    const std::vector<Eigen::Matrix3d>&, const std::vector<MassProperties<double>>&,
+    const RigidMotion<double>&, double);
+}  // namespace fracture
+#endif

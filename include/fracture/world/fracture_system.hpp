@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
 #include "fracture/energy/cap_strain_energy.hpp"
 #include "fracture/energy/strain_energy.hpp"
@@ -208,23 +209,25 @@ class FractureSystem {
 };
 
 // ------------------------------------------------------------------------------------------
+// Definitions: here, or compiled once in fracture::compiled (detail/compiled_lib.hpp).
+#if FRACTURE_SYSTEM_DEFINITIONS
 
 namespace detail {
 // A per-event seed: the body's seed and the event number, spread by the generator.
 inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t event) { return Rng(seed ^ (0x9e3779b97f4a7c15ULL * (event + 1))).next(); }
 }  // namespace detail
 
-inline int FractureSystem::target_tets_for(double volume) const {
+FRACTURE_INLINE int FractureSystem::target_tets_for(double volume) const {
   const double share = registered_volume_ > 0 ? volume / registered_volume_ : 1.0;
   const double by_budget = static_cast<double>(settings_.tet_budget) * share;
   return static_cast<int>(std::min<double>(settings_.max_tets_per_body, by_budget));
 }
 
-inline BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull_points,
-                                           const MassProperties<double>& mass, const detail::RestFrame& frame,
-                                           const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
-                                           const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution,
-                                           std::uint64_t group) {
+FRACTURE_INLINE BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull_points,
+                                                    const MassProperties<double>& mass, const detail::RestFrame& frame,
+                                                    const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
+                                                    const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution,
+                                                    std::uint64_t group) {
   RigidBodyDesc d;
   auto to_body = [&](const std::vector<Eigen::Vector3d>& rest_points) {
     std::vector<Eigen::Vector3d> points;
@@ -253,7 +256,7 @@ inline BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const st
   return world_.create_body(d);
 }
 
-inline Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
+FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
   if (Status s = validate_material(desc.material); !s) return s.error();
   if (!(desc.fracture.toughness >= 0) || !std::isfinite(desc.fracture.toughness))
     return Error{ErrorCode::InvalidArgument, "add_body: fracture.toughness Gc = " + std::to_string(desc.fracture.toughness) +
@@ -357,7 +360,7 @@ std::shared_ptr<FractureSystem::PrepareJob> FractureSystem::post_job(Work&& work
 }
 
 // Makes `b` breakable with its prepared body, within the scene's tet budget.
-inline Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&& prepared) {
+FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&& prepared) {
   if (!prepared) return Error{prepared.error().code, "preparation failed, the body stays unbreakable: " + prepared.error().message};
   const long long tets = prepared->num_tets();
   if (prepared_tets_ + tets > settings_.tet_budget)
@@ -377,13 +380,13 @@ inline void report_preparation(const Status& s, std::vector<std::string>& budget
   (s.error().code == ErrorCode::BudgetExceeded ? budgets : errors).push_back(s.error().message);
 }
 
-inline std::optional<Material> FractureSystem::material_of(BodyId id) const {
+FRACTURE_INLINE std::optional<Material> FractureSystem::material_of(BodyId id) const {
   if (auto it = bodies_.find(id); it != bodies_.end()) return it->second.material;
   if (auto it = materials_.find(id); it != materials_.end()) return it->second;
   return settings_.default_other_material;
 }
 
-inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
+FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
   using Vec3 = Eigen::Vector3d;
   const ContactEvents events = world_.contact_events();
   report_.contact_events = static_cast<int>(events.size);
@@ -504,7 +507,7 @@ inline void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
   });
 }
 
-inline const StepReport& FractureSystem::update() noexcept {
+FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   report_ = StepReport{};
   try {
@@ -555,7 +558,7 @@ inline const StepReport& FractureSystem::update() noexcept {
   return report_;
 }
 
-inline void FractureSystem::process(Candidate& c) {
+FRACTURE_INLINE void FractureSystem::process(Candidate& c) {
   using Vec3 = Eigen::Vector3d;
   auto found = bodies_.find(c.body);
   Breakable& b = found->second;
@@ -768,5 +771,7 @@ inline void FractureSystem::process(Candidate& c) {
   event.result = std::make_shared<const FractureResult<double>>(std::move(r));
   report_.events.push_back(std::move(event));
 }
+
+#endif  // FRACTURE_SYSTEM_DEFINITIONS
 
 }  // namespace fracture
