@@ -18,12 +18,13 @@ echo "test.sh: Release build + suite: $((t1 - t0)) s"
 # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), every test
 # but install_consumer: it builds a consumer project against the installed package with the
 # consumer's own unsanitized flags, which cannot link the sanitized libraries (the Release run
-# above covers it). Clang: it compiles this code 1.5x faster than GCC under the sanitizers. -O1
-# keeps the run fast enough; NDEBUG as in Release (the behaviour under test is the Release one).
+# above covers it). GCC, as in Release: the same floating-point results, so the pinned hash and
+# the chaotic drops are the same scenes (Clang compiles this code 1.5x faster under the
+# sanitizers but gives other pieces). -O1 keeps the run fast enough; NDEBUG as in Release.
 # Any UB aborts (-fno-sanitize-recover=undefined); leaks fail the test that made them
 # (LeakSanitizer, on by default with ASan on x86_64 Linux).
 if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
-  cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DFRACTURE_SANITIZE=ON -DFRACTURE_REQUIRE_ALL_BACKENDS=ON \
     -DFRACTURE_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan --parallel "$jobs"

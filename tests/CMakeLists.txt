@@ -187,13 +187,9 @@ add_subdirectory(stability)
 # drop, differ between machines (an AMD EPYC's Haswell kernels gave another hash than the
 # earlier machine's) and with one thread. The drop tests pin both (Prescott kernels run on every
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
-# changes the last bits (Clang 14 and GCC 12 give different pieces from the same source), so each
-# compiler the project is tested with has its pin: GCC for Release, Clang for the sanitized build.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  set(FRACTURE_REFERENCE_HASH db7fd6df3b85c767)
-else()
-  set(FRACTURE_REFERENCE_HASH 69f518fe20304b62)
-endif()
+# changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
+# db7fd6df3b85c767 (-O1, sanitized).
+set(FRACTURE_REFERENCE_HASH 69f518fe20304b62)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
