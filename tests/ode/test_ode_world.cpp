@@ -458,7 +458,8 @@ TEST_CASE("ode a hull of many vertices is reduced and still rests at its size", 
   const double z = state(*w, id).position.z();
   CHECK(z < 0.1 + 1e-4);
   // The reduced hull (kMaxHullVertices extremes) lies inside the sphere: the facet it rests on is a
-  // few per cent closer to the centre (0.0941 m seen for one cloud, 0.095 to 0.1 for others).
+  // few per cent closer to the centre (0.0941 m for this cloud, built with Clang; the cloud GCC drew
+  // when the draws were three arguments, evaluated right to left, rested above 0.095 m).
   CHECK(z > 0.09);
   CHECK(impulse_on(*w, id).z() == Approx(kG * kDt).epsilon(1e-3));
 }
