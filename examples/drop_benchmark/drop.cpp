@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "energy_ledger.hpp"
 #include "engine_scene.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/world/fracture_system.hpp"
@@ -20,20 +21,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Kinetic and potential energy (J) of a set of bodies; z up, |g| = g.
-struct Energy {
-  double kinetic = 0, potential = 0;
-};
-Energy energy_of(const fracture::World& world, const std::set<BodyId>& ids, double g) {
-  Energy e;
-  for (BodyId id : ids)
-    if (auto s = world.body_state(id)) {
-      e.kinetic += fracture::kinetic_energy(*s);
-      e.potential += s->mass * g * s->position.z();
-    }
-  return e;
-}
-
 }  // namespace
 
 DropResult run_drop(const DropConfig& c) {
@@ -44,7 +31,6 @@ DropResult run_drop(const DropConfig& c) {
     return r;
   }
   fracture::World& world = scene->world();
-  const double g = world.gravity().norm();
 
   // The body, scaled to `size`, its lowest point at `height`.
   fracture::TriMesh<double> surface = c.surface;
@@ -91,8 +77,7 @@ DropResult run_drop(const DropConfig& c) {
 
   std::set<BodyId> family{body.value()};  // the body, or the pieces it became
   std::uint64_t hash = 1469598103934665603ULL;
-  Energy reference;
-  bool broken = false;
+  EnergyLedger ledger;  // opened at the first fracture
   double step_ms = 0;
   const int steps = static_cast<int>(std::ceil(c.seconds / c.dt - 1e-9));
   DropStep view;
@@ -108,6 +93,7 @@ DropResult run_drop(const DropConfig& c) {
     step_ms += ms_since(ts);
     for (BodyId id : family)
       if (auto s = world.body_state(id)) before[id] = *s;
+    const Energy before_swap = energy_of(world, family);
     const fracture::StepReport& report = system.update();
     for (const auto& b : report.budgets) r.budgets.push_back(b);
     r.unbroken += static_cast<int>(report.unbroken.size());
@@ -152,15 +138,13 @@ DropResult run_drop(const DropConfig& c) {
       view.report = &report;
       c.on_step(view);
     }
-    if (!report.events.empty()) {
-      // Fracture legitimately adds E_S - E_F of kinetic energy: the reference restarts here.
-      reference = energy_of(world, family, g);
-      broken = true;
-    } else if (broken) {
-      const Energy now = energy_of(world, family, g);
-      const double allowed = reference.kinetic + (reference.potential - now.potential);
-      if (allowed > 0) r.max_energy_ratio = std::max(r.max_energy_ratio, now.kinetic / allowed);
+    const Energy now = energy_of(world, family);
+    if (!ledger.is_open()) {
+      if (!report.events.empty()) ledger.open(now);  // the ratio is over the steps after the first fracture
+      continue;
     }
+    if (!report.events.empty()) ledger.credit_swap(before_swap, now);
+    r.max_energy_ratio = std::max(r.max_energy_ratio, ledger.ratio(now, 0));
   }
   r.fractured = r.events > 0;
   r.pieces = static_cast<int>(family.size());

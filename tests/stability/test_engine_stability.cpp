@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 
 #include "drop.hpp"
 #include "embedded_mesh.hpp"
+#include "energy_ledger.hpp"
 #include "engine_scene.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
@@ -74,40 +76,29 @@ FirstEvent first_event(const std::string& engine, double dt, double speed) {
   return out;
 }
 
-// A World that strips the sibling groups: pieces of one fracture collide with each other from the
-// start (the naive insertion of debris).
-class NoSiblingGroups final : public fracture::World {
- public:
-  explicit NoSiblingGroups(fracture::World& engine) : engine_(engine) {}
-  fracture::BodyId create_body(const fracture::RigidBodyDesc& d) override {
-    fracture::RigidBodyDesc copy = d;
-    copy.sibling_group = 0;
-    return engine_.create_body(copy);
-  }
-  void destroy_body(fracture::BodyId id) override { engine_.destroy_body(id); }
-  std::optional<fracture::BodyState> body_state(fracture::BodyId id) const override { return engine_.body_state(id); }
-  fracture::ContactEvents contact_events() const override { return engine_.contact_events(); }
-  void clear_contact_events() override { engine_.clear_contact_events(); }
-  Eigen::Vector3d gravity() const override { return engine_.gravity(); }
-  double step_size() const override { return engine_.step_size(); }
-
- private:
-  fracture::World& engine_;
+// Energy and speeds over the steps after the first fracture (EnergyLedger: kinetic energy
+// against what was there at that fracture, plus the potential energy lost, plus what later
+// fractures and the box's release brought), in two phases: the debris settling, then the box.
+struct StackPhase {
+  double max_energy_ratio = 0;
+  double max_speed = 0;  ///< fastest body (m/s)
 };
-
 struct StackResult {
   int pieces = 0;
-  double max_energy_ratio = 0;  ///< kinetic energy / (kinetic after the last fracture + potential energy lost since)
+  StackPhase settling, under_box;
+  double restarted_ratio = 0;             ///< under the box, the reference restarted at each fracture (the naive measure)
+  int events_under_box = 0;               ///< fractures after the box's release
+  double fracture_added = 0;              ///< kinetic energy all fractures after the first added (J)
+  double energy_created = 0;              ///< see EnergyLedger::energy_created (J)
+  double energy_scale = 0;                ///< see EnergyLedger::most_allowed_kinetic (J)
   double heavy_mass = 0, light_mass = 0;  ///< the heavy box, the lightest piece (kg)
-  double max_speed = 0;                   ///< fastest body after the heavy box was released (m/s)
 };
 
 // A glass spot breaks on the ground from 3 m; 1.5 s later a 400 kg box (0.5 x 0.5 x 0.2 m) is
 // released just above the debris and settles on it for 2.5 s.
-StackResult heavy_on_light(const std::string& engine, bool sibling_groups, std::uint64_t seed) {
+StackResult heavy_on_light(const std::string& engine, std::uint64_t seed) {
   auto scene = drop::make_scene(engine, 0.5, 0.0);
-  NoSiblingGroups naive(scene->world());
-  fracture::World& world = sibling_groups ? scene->world() : static_cast<fracture::World&>(naive);
+  fracture::World& world = scene->world();
   fracture::FractureSystemSettings settings;
   settings.max_depth = 2;
   fracture::FractureSystem system(world, settings);
@@ -122,16 +113,12 @@ StackResult heavy_on_light(const std::string& engine, bool sibling_groups, std::
   radius[id.value()] = 0.3;
   const double dt = 1.0 / 60, g = 9.81;
   StackResult r;
-  auto energies = [&](double& kinetic, double& potential) {
-    kinetic = potential = 0;
-    for (const fracture::BodyId b : bodies)
-      if (auto s = world.body_state(b)) {
-        kinetic += fracture::kinetic_energy(*s);
-        potential += s->mass * g * s->position.z();
-      }
-  };
+  drop::EnergyLedger ledger;
+  drop::EnergyLedger restarted;  // reopened at each fracture under the box
+  bool box_released = false;
   auto step = [&]() {
     scene->step(dt);
+    const drop::Energy before = drop::energy_of(world, bodies);
     const fracture::StepReport& report = system.update();
     for (const auto& e : report.events) {
       bodies.erase(e.parent);
@@ -141,7 +128,24 @@ StackResult heavy_on_light(const std::string& engine, bool sibling_groups, std::
         radius[e.pieces[i].id] = (nodes.rowwise() - e.result->mass[i].center.transpose()).rowwise().norm().maxCoeff();
       }
     }
-    return !report.events.empty();
+    // The ledger opens at the first fracture; later ones add their swaps' energy.
+    const drop::Energy now = drop::energy_of(world, bodies);
+    if (!ledger.is_open()) {
+      if (!report.events.empty()) ledger.open(now);
+      return;
+    }
+    if (!report.events.empty()) {
+      ledger.credit_swap(before, now);
+      if (box_released) r.events_under_box += static_cast<int>(report.events.size());
+      restarted.open(now);
+    } else if (box_released) {
+      r.restarted_ratio = std::max(r.restarted_ratio, restarted.ratio(now));
+    }
+    ledger.observe(now);
+    StackPhase& phase = box_released ? r.under_box : r.settling;
+    phase.max_energy_ratio = std::max(phase.max_energy_ratio, ledger.ratio(now));
+    for (const fracture::BodyId b : bodies)
+      if (auto s = world.body_state(b)) phase.max_speed = std::max(phase.max_speed, s->linear_velocity.norm());
   };
   for (int k = 0; k < 90 + static_cast<int>(std::sqrt(2 * 3.0 / g) / dt); ++k) step();
   r.pieces = static_cast<int>(bodies.size());
@@ -164,21 +168,15 @@ StackResult heavy_on_light(const std::string& engine, bool sibling_groups, std::
   const fracture::BodyId heavy = world.create_body(box);
   REQUIRE(heavy.valid());
   r.heavy_mass = box.mass;
+  const drop::Energy without_box = drop::energy_of(world, bodies);
   bodies.insert(heavy);
-  double k_ref = 0, p_ref = 0;
-  energies(k_ref, p_ref);
-  for (int k = 0; k < 150; ++k) {
-    if (step()) {
-      energies(k_ref, p_ref);  // fracture legitimately adds E_S - E_F: the reference restarts
-      continue;
-    }
-    double kin = 0, pot = 0;
-    energies(kin, pot);
-    const double allowed = k_ref + (p_ref - pot);
-    if (allowed > 1e-3) r.max_energy_ratio = std::max(r.max_energy_ratio, kin / allowed);
-    for (const fracture::BodyId b : bodies)
-      if (auto s = world.body_state(b)) r.max_speed = std::max(r.max_speed, s->linear_velocity.norm());
-  }
+  ledger.credit_swap(without_box, drop::energy_of(world, bodies));  // the box brings its potential energy
+  restarted.open(drop::energy_of(world, bodies));
+  box_released = true;
+  for (int k = 0; k < 150; ++k) step();
+  r.fracture_added = ledger.fracture_added();
+  r.energy_created = ledger.energy_created();
+  r.energy_scale = ledger.most_allowed_kinetic();
   return r;
 }
 
@@ -258,28 +256,28 @@ TEST_CASE("Stability: an impact far above the budgets in the engines - budgets r
 TEST_CASE("Stability: heavy bodies on light debris in the engines - no explosion", "[stability][stack][engine]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
-  double worst = 0, naive_worst = 0, worst_speed = 0, naive_speed = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
-    const StackResult r = heavy_on_light(engine, true, seed);
-    const StackResult n = heavy_on_light(engine, false, seed);
-    std::printf("%s seed %llu: %d pieces (lightest %.3g kg) under a %.0f kg box: max energy ratio %.4f, fastest %.2f m/s | without sibling "
-                "groups: %d pieces, ratio %.4f, fastest %.2f m/s\n",
-                engine.c_str(), static_cast<unsigned long long>(seed), r.pieces, r.light_mass, r.heavy_mass, r.max_energy_ratio, r.max_speed,
-                n.pieces, n.max_energy_ratio, n.max_speed);
+  double worst = 0, restarted_worst = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const StackResult r = heavy_on_light(engine, seed);
+    std::printf("%s seed %llu: %d pieces (lightest %.3g kg); settling: ratio %.4f, fastest %.1f m/s; under the %.0f kg box: ratio %.4f, "
+                "fastest %.1f m/s, %d fractures, restarted ratio %.3g; the engine created %.3g J (of %.3g J)\n",
+                engine.c_str(), static_cast<unsigned long long>(seed), r.pieces, r.light_mass, r.settling.max_energy_ratio, r.settling.max_speed,
+                r.heavy_mass, r.under_box.max_energy_ratio, r.under_box.max_speed, r.events_under_box, r.restarted_ratio, r.energy_created,
+                r.energy_scale);
     CHECK(r.pieces >= 5);
     CHECK(r.heavy_mass / r.light_mass > 100);
-    worst = std::max(worst, r.max_energy_ratio);
-    naive_worst = std::max(naive_worst, n.max_energy_ratio);
-    worst_speed = std::max(worst_speed, r.max_speed);
-    naive_speed = std::max(naive_speed, n.max_speed);
+    CHECK(r.settling.max_energy_ratio <= 1.01);
+    CHECK(r.under_box.max_energy_ratio <= 1.01);
+    worst = std::max({worst, r.settling.max_energy_ratio, r.under_box.max_energy_ratio});
+    restarted_worst = std::max(restarted_worst, r.restarted_ratio);
+    // Energy the engine made and the ratio cannot see (dissipated energy hides it): Bullet lifts
+    // the box by centimetres off the debris under it, again and again. Reported, not asserted.
+    if (r.energy_created > 0.01 * r.energy_scale)
+      WARN(engine << " seed " << seed << ": the engine created " << r.energy_created << " J of " << r.energy_scale << " J");
   }
-  std::printf("%s: worst energy ratio %.4f with sibling groups, %.4f without\n", engine.c_str(), worst, naive_worst);
-  CHECK(worst <= 1.01);
-  // The naive insertion (siblings collide from the start, overlapping along their crack faces):
-  // Bullet's penetration recovery pushes them apart with energy from nowhere. ODE's soft contacts
-  // absorb it in this scene: reported, not asserted.
-  if (engine == "bullet")
-    CHECK(naive_worst > 1.01);
-  else if (naive_worst <= 1.01)
-    WARN(engine << ": without sibling groups the worst energy ratio is " << naive_worst << " (no explosion in this scene)");
+  std::printf("%s: worst energy ratio %.4f; with the reference restarted at each fracture %.4f\n", engine.c_str(), worst, restarted_worst);
+  // The naive measure (the reference restarted at each fracture) starts near zero kinetic energy
+  // when a piece breaks again under the resting box, and turns millijoules of contact jitter into
+  // "explosions" in Bullet.
+  if (engine == "bullet") CHECK(restarted_worst > 1.01);
 }
