@@ -72,8 +72,6 @@ class EnergyLedger {
     return allowed > floor ? now.kinetic / allowed : 0;
   }
 
-  double fracture_added() const { return added_; }  ///< sum of the swaps' energy changes (J)
-
  private:
   Energy start_;
   double added_ = 0;

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -88,7 +87,6 @@ struct StackResult {
   StackPhase settling, under_box;
   double restarted_ratio = 0;             ///< under the box, the reference restarted at each fracture (the naive measure)
   int events_under_box = 0;               ///< fractures after the box's release
-  double fracture_added = 0;              ///< kinetic energy all fractures after the first added (J)
   double energy_created = 0;              ///< see EnergyLedger::energy_created (J)
   double energy_scale = 0;                ///< see EnergyLedger::most_allowed_kinetic (J)
   double heavy_mass = 0, light_mass = 0;  ///< the heavy box, the lightest piece (kg)
@@ -174,7 +172,6 @@ StackResult heavy_on_light(const std::string& engine, std::uint64_t seed) {
   restarted.open(drop::energy_of(world, bodies));
   box_released = true;
   for (int k = 0; k < 150; ++k) step();
-  r.fracture_added = ledger.fracture_added();
   r.energy_created = ledger.energy_created();
   r.energy_scale = ledger.most_allowed_kinetic();
   return r;
