@@ -9,7 +9,6 @@
 #include <array>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 #include <vector>
 
 #include "fracture/fem/mass_properties.hpp"
@@ -17,6 +16,7 @@
 #include "fracture/mesh/tet_geometry.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/mesh/tri_mesh.hpp"
+#include "fracture/pieces/merge_small_pieces.hpp"
 #include "fracture/split/tet_split.hpp"
 
 namespace fracture {
@@ -286,10 +286,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   }
 
   // Crack contacts between pieces, and piece volumes.
-  struct Contact {
-    int a, b;
-    Scalar area;
-  };
+  using Contact = detail::PieceContact<Scalar>;
   std::vector<Contact> contacts;
   contacts.reserve(cracks.size());
   for (const CrackTriangle& c : cracks)
@@ -304,42 +301,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   // Merge small pieces, smallest first, into the neighbour with the largest shared crack area.
   detail::DisjointSets groups(P);
   const Scalar min_volume = static_cast<Scalar>(settings.min_volume);
-  if (min_volume > 0) {
-    std::vector<char> has_neighbour(static_cast<size_t>(P));
-    for (;;) {
-      // One pass over the contacts per merge: O(pieces x contacts) in all.
-      std::fill(has_neighbour.begin(), has_neighbour.end(), 0);
-      for (const Contact& c : contacts) {
-        const int a = groups.find(c.a), b = groups.find(c.b);
-        if (a != b) has_neighbour[static_cast<size_t>(a)] = has_neighbour[static_cast<size_t>(b)] = 1;
-      }
-      int smallest = -1;
-      for (int p = 0; p < P; ++p)
-        if (groups.find(p) == p && has_neighbour[static_cast<size_t>(p)] && piece_volume[static_cast<size_t>(p)] < min_volume &&
-            (smallest < 0 || piece_volume[static_cast<size_t>(p)] < piece_volume[static_cast<size_t>(smallest)]))
-          smallest = p;
-      if (smallest < 0) break;
-      std::unordered_map<int, Scalar> shared;
-      for (const Contact& c : contacts) {
-        const int a = groups.find(c.a), b = groups.find(c.b);
-        if (a == b) continue;
-        if (a == smallest) shared[b] += c.area;
-        if (b == smallest) shared[a] += c.area;
-      }
-      int best = -1;
-      for (const auto& [neighbour, area] : shared)
-        if (best < 0 || area > shared[best] || (area == shared[best] && neighbour < best)) best = neighbour;
-      const Scalar v = piece_volume[static_cast<size_t>(smallest)] + piece_volume[static_cast<size_t>(best)];
-      const int keep_owner = owner_volume[static_cast<size_t>(best)] >= owner_volume[static_cast<size_t>(smallest)] ? piece_owner[static_cast<size_t>(best)] : piece_owner[static_cast<size_t>(smallest)];
-      const Scalar keep_owner_volume = std::max(owner_volume[static_cast<size_t>(best)], owner_volume[static_cast<size_t>(smallest)]);
-      groups.unite(smallest, best);
-      const int root = groups.find(smallest);
-      piece_volume[static_cast<size_t>(root)] = v;
-      piece_owner[static_cast<size_t>(root)] = keep_owner;
-      owner_volume[static_cast<size_t>(root)] = keep_owner_volume;
-      ++result.merged;
-    }
-  }
+  if (min_volume > 0) result.merged = detail::merge_small_pieces(contacts, min_volume, piece_volume, piece_owner, owner_volume, groups);
   std::vector<int> final_of_group(static_cast<size_t>(P), -1);
   int F = 0;
   for (int p = 0; p < P; ++p)
