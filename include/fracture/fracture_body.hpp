@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,24 @@ inline int owner_pattern(const std::array<int, 4>& o) {
   return (o[0] == o[1]) | (o[0] == o[2]) << 1 | (o[0] == o[3]) << 2 | (o[1] == o[2]) << 3 | (o[1] == o[3]) << 4 | (o[2] == o[3]) << 5;
 }
 constexpr int kUniformPattern = 63;
+
+// The owner patterns of a cut tet (the set partitions of its four nodes but the uniform one)
+// number kCutPatterns; cut_pattern_index numbers them 0.. (-1 for the uniform pattern and for
+// codes no owners give).
+constexpr int kCutPatterns = 14;
+inline int cut_pattern_index(int code) {
+  static const std::array<signed char, 64> index = [] {
+    std::array<signed char, 64> table{};
+    table.fill(-1);
+    signed char next = 0;
+    for (int labels = 0; labels < 256; ++labels) {  // every owner labelling of four nodes by owners 0-3
+      const int c = owner_pattern({labels & 3, labels >> 2 & 3, labels >> 4 & 3, labels >> 6 & 3});
+      if (c != kUniformPattern && table[static_cast<size_t>(c)] < 0) table[static_cast<size_t>(c)] = next++;
+    }
+    return table;
+  }();
+  return index[static_cast<size_t>(code)];
+}
 
 // Crack area of tet t, whose nodes `ids` have the owners `o` (at least two distinct).
 template <class Scalar, class Partition>
@@ -187,8 +206,10 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   // With Midpoint cuts a tet's crack area is a function of its pattern alone, and a tet often
   // comes back to a pattern it had (a region is taken over node by node): the areas computed so
   // far, by (tet, pattern), are looked up instead of splitting the tet again (the same number).
-  detail::EdgePointMap area_index(pattern_decides ? 4 * static_cast<size_t>(settings.max_points) : 0);
-  std::vector<Scalar> area_by_pattern;
+  // A direct table, kCutPatterns entries per tet and a bit per entry that says it is filled:
+  // no hashing, and the table is only written (so paged in) where tets are cut.
+  std::vector<std::uint16_t> area_known(pattern_decides ? static_cast<size_t>(T) : 0, 0);
+  std::unique_ptr<Scalar[]> area_by_pattern(pattern_decides ? new Scalar[static_cast<size_t>(detail::kCutPatterns) * static_cast<size_t>(T)] : nullptr);
   Rng rng(settings.seed);
   double area = 0;
   int drawn_tet = -1;
@@ -234,10 +255,14 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
           Scalar a_new = 0;
           if (code != detail::kUniformPattern) {
             if (pattern_decides) {
-              bool inserted = false;
-              const int index = area_index.find_or_insert(detail::EdgePointMap::key(u, code), static_cast<int>(area_by_pattern.size()), inserted);
-              if (inserted) area_by_pattern.push_back(detail::tet_crack_area(mesh, ids, o, partition, split));
-              a_new = area_by_pattern[static_cast<size_t>(index)];
+              const int slot = detail::cut_pattern_index(code);
+              Scalar& cached = area_by_pattern[static_cast<size_t>(detail::kCutPatterns) * static_cast<size_t>(u) + static_cast<size_t>(slot)];
+              std::uint16_t& known = area_known[static_cast<size_t>(u)];
+              if (!(known >> slot & 1)) {
+                cached = detail::tet_crack_area(mesh, ids, o, partition, split);
+                known = static_cast<std::uint16_t>(known | 1 << slot);
+              }
+              a_new = cached;
             } else {
               a_new = detail::tet_crack_area(mesh, ids, o, partition, split);
             }
