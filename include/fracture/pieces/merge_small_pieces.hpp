@@ -30,7 +30,19 @@ template <class Scalar>
 int merge_small_pieces(const std::vector<PieceContact<Scalar>>& contacts, Scalar min_volume, std::vector<Scalar>& volume,
                        std::vector<int>& owner, std::vector<Scalar>& owner_volume, DisjointSets& groups) {
   const int P = static_cast<int>(volume.size());
+  // Usually no piece is small: then the contact lists are not worth building.
+  bool any_small = false;
+  for (int p = 0; p < P; ++p) any_small |= groups.find(p) == p && volume[static_cast<size_t>(p)] < min_volume;
+  if (!any_small) return 0;
   std::vector<std::vector<int>> incident(static_cast<size_t>(P));  // per root: its contacts to other groups, ascending
+  {
+    std::vector<int> degree(static_cast<size_t>(P), 0);
+    for (const auto& contact : contacts) {
+      const int a = groups.find(contact.a), b = groups.find(contact.b);
+      if (a != b) ++degree[static_cast<size_t>(a)], ++degree[static_cast<size_t>(b)];
+    }
+    for (int p = 0; p < P; ++p) incident[static_cast<size_t>(p)].reserve(static_cast<size_t>(degree[static_cast<size_t>(p)]));
+  }
   for (int c = 0; c < static_cast<int>(contacts.size()); ++c) {
     const int a = groups.find(contacts[static_cast<size_t>(c)].a), b = groups.find(contacts[static_cast<size_t>(c)].b);
     if (a == b) continue;
