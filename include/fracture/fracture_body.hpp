@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -97,23 +96,15 @@ inline int owner_pattern(const std::array<int, 4>& o) {
 }
 constexpr int kUniformPattern = 63;
 
-// The owner patterns of a cut tet (the set partitions of its four nodes but the uniform one)
-// number kCutPatterns; cut_pattern_index numbers them 0.. (-1 for the uniform pattern and for
-// codes no owners give).
-constexpr int kCutPatterns = 14;
-inline int cut_pattern_index(int code) {
-  static const std::array<signed char, 64> index = [] {
-    std::array<signed char, 64> table{};
-    table.fill(-1);
-    signed char next = 0;
-    for (int labels = 0; labels < 256; ++labels) {  // every owner labelling of four nodes by owners 0-3
-      const int c = owner_pattern({labels & 3, labels >> 2 & 3, labels >> 4 & 3, labels >> 6 & 3});
-      if (c != kUniformPattern && table[static_cast<size_t>(c)] < 0) table[static_cast<size_t>(c)] = next++;
-    }
-    return table;
-  }();
-  return index[static_cast<size_t>(code)];
-}
+// The crack areas of the last kRemembered cut patterns a tet had (with Midpoint cuts the area
+// is a function of the pattern), replaced round robin: 32 bytes for doubles, two tets a cache line.
+template <class Scalar>
+struct PatternAreas {
+  static constexpr int kRemembered = 3;
+  Scalar area[kRemembered];
+  unsigned char code[kRemembered] = {kUniformPattern, kUniformPattern, kUniformPattern};  // uniform: empty (never cut)
+  unsigned char next = 0;
+};
 
 // Crack area of tet t, whose nodes `ids` have the owners `o` (at least two distinct).
 template <class Scalar, class Partition>
@@ -206,10 +197,9 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   // With Midpoint cuts a tet's crack area is a function of its pattern alone, and a tet often
   // comes back to a pattern it had (a region is taken over node by node): the areas computed so
   // far, by (tet, pattern), are looked up instead of splitting the tet again (the same number).
-  // A direct table, kCutPatterns entries per tet and a bit per entry that says it is filled:
-  // no hashing, and the table is only written (so paged in) where tets are cut.
-  std::vector<std::uint16_t> area_known(pattern_decides ? static_cast<size_t>(T) : 0, 0);
-  std::unique_ptr<Scalar[]> area_by_pattern(pattern_decides ? new Scalar[static_cast<size_t>(detail::kCutPatterns) * static_cast<size_t>(T)] : nullptr);
+  // A few (pattern, area) pairs per tet, next to each other: one cache line per lookup, and
+  // a table small enough to stay mostly in cache.
+  std::vector<detail::PatternAreas<Scalar>> pattern_areas(pattern_decides ? static_cast<size_t>(T) : 0);
   Rng rng(settings.seed);
   double area = 0;
   int drawn_tet = -1;
@@ -255,14 +245,16 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
           Scalar a_new = 0;
           if (code != detail::kUniformPattern) {
             if (pattern_decides) {
-              const int slot = detail::cut_pattern_index(code);
-              Scalar& cached = area_by_pattern[static_cast<size_t>(detail::kCutPatterns) * static_cast<size_t>(u) + static_cast<size_t>(slot)];
-              std::uint16_t& known = area_known[static_cast<size_t>(u)];
-              if (!(known >> slot & 1)) {
-                cached = detail::tet_crack_area(mesh, ids, o, partition, split);
-                known = static_cast<std::uint16_t>(known | 1 << slot);
+              auto& known = pattern_areas[static_cast<size_t>(u)];
+              int j = 0;
+              while (j < known.kRemembered && known.code[j] != code) ++j;
+              if (j == known.kRemembered) {
+                j = known.next;
+                known.next = static_cast<unsigned char>((j + 1) % known.kRemembered);
+                known.code[j] = static_cast<unsigned char>(code);
+                known.area[j] = detail::tet_crack_area(mesh, ids, o, partition, split);
               }
-              a_new = cached;
+              a_new = known.area[j];
             } else {
               a_new = detail::tet_crack_area(mesh, ids, o, partition, split);
             }
