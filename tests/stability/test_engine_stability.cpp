@@ -134,8 +134,10 @@ StackResult heavy_on_light(const std::string& engine, std::uint64_t seed) {
     }
     if (!report.events.empty()) {
       ledger.credit_swap(before, now);
-      if (box_released) r.events_under_box += static_cast<int>(report.events.size());
-      restarted.open(now);
+      if (box_released) {
+        r.events_under_box += static_cast<int>(report.events.size());
+        restarted.open(now);
+      }
     } else if (box_released) {
       r.restarted_ratio = std::max(r.restarted_ratio, restarted.ratio(now));
     }
