@@ -195,12 +195,13 @@ int main(int argc, char** argv) {
       }
       if (!r.fractured) std::fprintf(stderr, "warning: no fracture at Gc %g J/m^2: %s\n", settings.toughness, r.reason.c_str());
       std::vector<double> t_solve, t_points, t_split, t_pieces, t_velocity, t_total;
+      fracture::FractureScratch<double> scratch;  // as an engine keeps one (FractureSystem does)
       for (int run = 0; run < runs; ++run) {
         const auto t0 = Clock::now();
         fracture::StrainEnergy<double> e;
         solve(e);
         const double s = ms_since(t0);
-        r = fracture::fracture_body(body.mesh, e, glass, motion, settings).value();
+        r = fracture::fracture_body(body.mesh, e, glass, motion, settings, scratch).value();
         t_total.push_back(ms_since(t0));
         t_solve.push_back(s);
         t_points.push_back(r.ms_points);

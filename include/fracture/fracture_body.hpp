@@ -106,6 +106,14 @@ struct PatternAreas {
   unsigned char next = 0;
 };
 
+// A tet's crack area and pattern before the point being tried, for undoing it.
+template <class Scalar>
+struct CrackBefore {
+  int tet;
+  Scalar area;
+  unsigned char pattern;
+};
+
 // Crack area of tet t, whose nodes `ids` have the owners `o` (at least two distinct).
 template <class Scalar, class Partition>
 Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids, const std::array<int, 4>& o, const Partition& partition,
@@ -117,15 +125,30 @@ Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids
 
 }  // namespace detail
 
+/// The temporaries of fracture_body, kept from one call to the next (see PieceScratch: fresh
+/// pages for them can cost more than the work). Use one per thread; what it holds between
+/// calls means nothing.
+template <class Scalar = double>
+struct FractureScratch {
+  std::vector<int> first, around, fill, points_in_tet, stamp;
+  std::vector<Scalar> crack;
+  std::vector<unsigned char> pattern;
+  std::vector<detail::PatternAreas<Scalar>> pattern_areas;
+  std::vector<detail::CrackBefore<Scalar>> crack_before;
+  std::vector<typename NodePartition<Scalar>::Change> changes;
+  PieceScratch<Scalar> pieces;
+};
+
 /// Fractures a body whose strain-energy field is `energy` (from strain_energy()).
 /// @param mesh      the body's rest mesh (m), topology up to date
 /// @param material  density (kg/m^3) and toughness Gc (J/m^2) (settings.toughness overrides Gc)
 /// @param motion    the body's rigid motion at the impact (its centre of mass and velocities)
+/// @param scratch   temporaries reused between calls (an engine keeps one per thread)
 /// Errors: InvalidArgument for settings out of range or arrays that do not match the mesh,
 /// NonFiniteValue for NaN energies.
 template <class Scalar>
 Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const Material& material,
-                                             const RigidMotion<Scalar>& motion, const FractureSettings& settings = {}) {
+                                             const RigidMotion<Scalar>& motion, const FractureSettings& settings, FractureScratch<Scalar>& scratch) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const int T = mesh.num_tets(), N = mesh.num_nodes();
   if (!(settings.toughness >= 0) || !std::isfinite(settings.toughness))  // 0 means the material's; a negative or NaN override is a mistake
@@ -167,12 +190,15 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   const double mean_density = energy.total / static_cast<double>(volume.sum());
 
   // Tets around each node (CSR), to find the tets a new point re-splits.
-  std::vector<int> first(static_cast<size_t>(N) + 1, 0), around(static_cast<size_t>(T) * 4);
+  auto &first = scratch.first, &around = scratch.around;
+  first.assign(static_cast<size_t>(N) + 1, 0);
+  around.resize(static_cast<size_t>(T) * 4);
   for (int t = 0; t < T; ++t)
     for (int k = 0; k < 4; ++k) ++first[static_cast<size_t>(mesh.tets(t, k)) + 1];
   for (int n = 0; n < N; ++n) first[static_cast<size_t>(n) + 1] += first[static_cast<size_t>(n)];
   {
-    std::vector<int> fill(first.begin(), first.end() - 1);
+    auto& fill = scratch.fill;
+    fill.assign(first.begin(), first.end() - 1);
     for (int t = 0; t < T; ++t)
       for (int k = 0; k < 4; ++k) around[static_cast<size_t>(fill[static_cast<size_t>(mesh.tets(t, k))]++)] = t;
   }
@@ -181,25 +207,25 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   SplitSettings split;
   split.placement = settings.cut;
   split.clamp = settings.cut_clamp;
-  std::vector<Scalar> crack(static_cast<size_t>(T), 0);
-  std::vector<int> points_in_tet(static_cast<size_t>(T), 0), stamp(static_cast<size_t>(T), -1);
-  std::vector<typename NodePartition<Scalar>::Change> changes;
+  auto& crack = scratch.crack;
+  auto &points_in_tet = scratch.points_in_tet, &stamp = scratch.stamp;
+  auto& changes = scratch.changes;
+  crack.assign(static_cast<size_t>(T), 0);
+  points_in_tet.assign(static_cast<size_t>(T), 0);
+  stamp.assign(static_cast<size_t>(T), -1);
   // Each tet's owner_pattern(). With Midpoint cuts the crack depends only on the pattern (which
   // nodes share an owner, not which owner), so a tet whose pattern did not change keeps its area.
-  std::vector<unsigned char> pattern(static_cast<size_t>(T), detail::kUniformPattern);
+  auto& pattern = scratch.pattern;
+  pattern.assign(static_cast<size_t>(T), detail::kUniformPattern);
   const bool pattern_decides = settings.cut == CutPlacement::Midpoint;
-  struct Before {
-    int tet;
-    Scalar area;
-    unsigned char pattern;
-  };
-  std::vector<Before> crack_before;  // for undoing the last point
+  auto& crack_before = scratch.crack_before;  // for undoing the last point
   // With Midpoint cuts a tet's crack area is a function of its pattern alone, and a tet often
   // comes back to a pattern it had (a region is taken over node by node): the areas computed so
   // far, by (tet, pattern), are looked up instead of splitting the tet again (the same number).
   // A few (pattern, area) pairs per tet, next to each other: one cache line per lookup, and
   // a table small enough to stay mostly in cache.
-  std::vector<detail::PatternAreas<Scalar>> pattern_areas(pattern_decides ? static_cast<size_t>(T) : 0);
+  auto& pattern_areas = scratch.pattern_areas;
+  pattern_areas.assign(pattern_decides ? static_cast<size_t>(T) : 0, detail::PatternAreas<Scalar>{});
   Rng rng(settings.seed);
   double area = 0;
   int drawn_tet = -1;
@@ -269,7 +295,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     if (k >= 1 && too_costly && !(k == 1 && settings.always_break)) {
       // Undo this point: the partition, the crack areas and the point count of its tet.
       partition.remove_last_point(changes);
-      for (const Before& b : crack_before) {
+      for (const auto& b : crack_before) {
         area += static_cast<double>(b.area - crack[static_cast<size_t>(b.tet)]);
         crack[static_cast<size_t>(b.tet)] = b.area;
         pattern[static_cast<size_t>(b.tet)] = b.pattern;
@@ -294,7 +320,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   piece_settings.density = material.density;
   piece_settings.min_volume = settings.min_piece_volume > 0 ? settings.min_piece_volume
                                                             : settings.min_piece_volume_fraction * static_cast<double>(volume.sum());
-  PieceSet<Scalar> set = build_pieces(mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings);
+  PieceSet<Scalar> set = build_pieces(mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces);
   r.split_tets = set.split_tets;
   r.merged_pieces = set.merged;
   r.crack_area = static_cast<double>(set.crack_area);
@@ -331,6 +357,14 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   return r;
 }
 
+/// fracture_body with temporaries of its own.
+template <class Scalar>
+Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const Material& material,
+                                             const RigidMotion<Scalar>& motion, const FractureSettings& settings = {}) {
+  FractureScratch<Scalar> scratch;
+  return fracture_body(mesh, energy, material, motion, settings, scratch);
+}
+
 /// FNV-1a hash of the pieces' geometry and velocities: equal results give equal hashes.
 template <class Scalar>
 std::uint64_t hash_pieces(const FractureResult<Scalar>& r) {
@@ -357,6 +391,8 @@ std::uint64_t hash_pieces(const FractureResult<Scalar>& r) {
 namespace fracture {
 FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&, const Material&,
     const RigidMotion<double>&, const FractureSettings&);
+FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&, const Material&,
+    const RigidMotion<double>&, const FractureSettings&, FractureScratch<double>&);
 FRACTURE_EXTERN_TEMPLATE_FRACTURE std::uint64_t hash_pieces<double>(const FractureResult<double>&);
 }  // namespace fracture
 #endif

@@ -126,6 +126,47 @@ TEST_CASE("Same seed, same pieces - another seed, other pieces", "[fracture]") {
   CHECK(fracture::hash_pieces(a.value()) != fracture::hash_pieces(c.value()));
 }
 
+TEST_CASE("A scratch reused across bodies, sizes and settings gives the pieces a fresh one gives", "[fracture]") {
+  const auto& large = sphere_mesh();
+  const fracture::TetMesh<double> small = [] {
+    fracture::BccLattice<double> lattice;
+    lattice.cell = 0.04;
+    lattice.origin = Vec3::Constant(-0.15);
+    lattice.cells = Eigen::Vector3i::Constant(8);
+    return fracture::isosurface_stuffing(lattice, [](const Vec3& x) { return x.norm() - 0.1; });
+  }();
+  REQUIRE(small.num_tets() < large.num_tets() / 2);
+  struct Event {
+    const fracture::TetMesh<double>* mesh;
+    double energy;
+    fracture::CutPlacement cut;
+    double min_fraction;  // large enough in some events to merge pieces
+  };
+  const Event events[] = {{&large, 400.0, fracture::CutPlacement::Midpoint, 1e-4}, {&small, 40.0, fracture::CutPlacement::Bisector, 0.02},
+                          {&large, 40.0, fracture::CutPlacement::Bisector, 0.05}, {&small, 400.0, fracture::CutPlacement::Midpoint, 1e-4},
+                          {&large, 400.0, fracture::CutPlacement::Midpoint, 0.05}};
+  fracture::FractureScratch<double> scratch;
+  int merged = 0;
+  for (const Event& e : events) {
+    fracture::FractureSettings settings;
+    settings.cut = e.cut;
+    settings.min_piece_volume_fraction = e.min_fraction;
+    const auto field = impact_field(*e.mesh, e.energy);
+    auto fresh = fracture::fracture_body(*e.mesh, field, glass(), {}, settings);
+    auto reused = fracture::fracture_body(*e.mesh, field, glass(), {}, settings, scratch);
+    REQUIRE((fresh.ok() && reused.ok()));
+    REQUIRE(fresh->fractured);
+    CHECK(reused->pieces.size() == fresh->pieces.size());
+    CHECK(reused->merged_pieces == fresh->merged_pieces);
+    CHECK(reused->points == fresh->points);
+    CHECK(reused->incremental_crack_area == fresh->incremental_crack_area);
+    CHECK(reused->crack_area == fresh->crack_area);
+    CHECK(fracture::hash_pieces(reused.value()) == fracture::hash_pieces(fresh.value()));
+    merged += fresh->merged_pieces;
+  }
+  CHECK(merged > 0);  // the merge's buffers were exercised too
+}
+
 TEST_CASE("Weak impacts do not break - more energy gives more pieces, more toughness fewer", "[fracture]") {
   const auto& mesh = sphere_mesh();
   fracture::FractureSettings settings;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "fracture/fem/mass_properties.hpp"
@@ -55,11 +56,14 @@ namespace detail {
 // edges: a few times faster than std::unordered_map, which allocates a node per entry.
 class EdgePointMap {
  public:
-  explicit EdgePointMap(size_t expected) {
+  explicit EdgePointMap(size_t expected = 0) { reset(expected); }
+  // Empty, sized for `expected` entries, keeping the storage.
+  void reset(size_t expected) {
     size_t capacity = 16;
     while (capacity < 2 * expected) capacity <<= 1;
     keys_.assign(capacity, kEmpty);
     values_.resize(capacity);
+    size_ = 0;
   }
   static std::uint64_t key(int a, int b) { return (static_cast<std::uint64_t>(static_cast<unsigned>(a)) << 32) | static_cast<unsigned>(b); }
   // The value stored for `key`, after storing `value` there when it was absent (`inserted`).
@@ -104,14 +108,51 @@ class EdgePointMap {
   size_t size_ = 0;
 };
 
+struct BoundaryTriangle {  // a sub-tet's face on the parent's boundary, outward
+  std::array<int, 3> points;
+  int slot;
+};
+template <class Scalar>
+struct CrackTriangle {  // out of `slot`'s side, into `other`'s
+  std::array<int, 3> points;
+  int slot, other;
+  Scalar area;
+};
+struct SurfaceTriangle {  // of one piece, in global point indices
+  std::array<int, 3> points;
+  int tag, parent;
+};
+
 }  // namespace detail
+
+/// The temporaries of build_pieces, kept from one call to the next. At ~50k tets and ~1000
+/// pieces a call needs tens of MB of them; allocated afresh, the allocator hands those pages
+/// back after each call and every call faults them in again, which on bench_fracture's virtual
+/// machine cost more than the work (the pieces phase 85-104 ms against 38 ms). Use one per
+/// thread; what it holds between calls means nothing.
+template <class Scalar = double>
+struct PieceScratch {
+  std::vector<int> slot_begin, slot_owner, slot_tet, sub_begin, split_of, boundary_begin, crack_begin;
+  std::vector<Scalar> slot_volume, piece_volume, owner_volume;
+  std::vector<std::array<int, 4>> sub_points, split_face_point, tets;
+  std::vector<detail::BoundaryTriangle> boundary;
+  std::vector<detail::CrackTriangle<Scalar>> cracks;
+  std::vector<Eigen::Matrix<Scalar, 3, 1>> split_position, nodes;
+  detail::EdgePointMap edge_points;
+  detail::DisjointSets slots, groups;
+  std::vector<int> piece_of_slot, root_piece, piece_owner, final_of_group, final_of_slot, piece_slot_begin, piece_slots, fill;
+  std::vector<int> local_of, touched;
+  std::vector<detail::PieceContact<Scalar>> contacts;
+  std::vector<detail::SurfaceTriangle> triangles;
+};
 
 /// Splits the mesh by node owners and assembles the pieces.
 /// @param owner        #N owner (fracture point index) of every node
 /// @param owner_point  callable (int o) -> position of fracture point o (m), for Bisector cuts
+/// @param scratch      temporaries reused between calls (see PieceScratch)
 template <class Scalar, class OwnerPoint>
 PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point,
-                              const PieceSettings& settings) {
+                              const PieceSettings& settings, PieceScratch<Scalar>& scratch) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const int T = mesh.num_tets(), N = mesh.num_nodes();
   PieceSet<Scalar> result;
@@ -120,24 +161,28 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   // its nodes first show each owner. A split tet's sub-tets are stored grouped by slot, with
   // global point indices: nodes keep theirs, split points get N, N+1, ... as they are created
   // (the first tet to create one numbers it; the tets sharing it look it up).
-  std::vector<int> slot_begin(static_cast<size_t>(T) + 1, 0), slot_owner, slot_tet, sub_begin;
-  std::vector<Scalar> slot_volume;
-  std::vector<int> split_of(static_cast<size_t>(T), -1);
-  struct BoundaryTriangle {  // a sub-tet's face on the parent's boundary, outward
-    std::array<int, 3> points;
-    int slot;
-  };
-  struct CrackTriangle {  // out of `slot`'s side, into `other`'s
-    std::array<int, 3> points;
-    int slot, other;
-    Scalar area;
-  };
-  std::vector<std::array<int, 4>> sub_points;      // per sub-tet, global point indices
-  std::vector<int> boundary_begin{0}, crack_begin{0};  // per split tet, ranges into boundary and cracks
-  std::vector<BoundaryTriangle> boundary;
-  std::vector<CrackTriangle> cracks;
-  std::vector<std::array<int, 4>> split_face_point;  // per split tet and local face: global index of its face point, or -1
-  std::vector<Vec3> split_position;                  // of global point N + i
+  auto &slot_begin = scratch.slot_begin, &slot_owner = scratch.slot_owner, &slot_tet = scratch.slot_tet, &sub_begin = scratch.sub_begin;
+  auto& slot_volume = scratch.slot_volume;
+  auto& split_of = scratch.split_of;
+  slot_begin.assign(static_cast<size_t>(T) + 1, 0);
+  slot_owner.clear();
+  slot_tet.clear();
+  sub_begin.clear();
+  slot_volume.clear();
+  split_of.assign(static_cast<size_t>(T), -1);
+  auto& sub_points = scratch.sub_points;                                                // per sub-tet, global point indices
+  auto &boundary_begin = scratch.boundary_begin, &crack_begin = scratch.crack_begin;  // per split tet, ranges into boundary and cracks
+  auto& boundary = scratch.boundary;
+  auto& cracks = scratch.cracks;
+  auto& split_face_point = scratch.split_face_point;  // per split tet and local face: global index of its face point, or -1
+  auto& split_position = scratch.split_position;      // of global point N + i
+  sub_points.clear();
+  boundary_begin.assign(1, 0);
+  crack_begin.assign(1, 0);
+  boundary.clear();
+  cracks.clear();
+  split_face_point.clear();
+  split_position.clear();
   size_t mixed = 0;
   for (int t = 0; t < T; ++t) {
     const int o0 = owner[static_cast<size_t>(mesh.tets(t, 0))];
@@ -152,7 +197,8 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   cracks.reserve(6 * mixed);
   split_face_point.reserve(mixed);
   split_position.reserve(4 * mixed);
-  detail::EdgePointMap edge_points(2 * mixed);
+  detail::EdgePointMap& edge_points = scratch.edge_points;
+  edge_points.reset(2 * mixed);
   TetSplit<Scalar> s;
   for (int t = 0; t < T; ++t) {
     slot_begin[static_cast<size_t>(t)] = static_cast<int>(slot_owner.size());
@@ -262,7 +308,8 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   };
 
   // Face connectivity: an owner present on a shared face joins its slots on both sides.
-  detail::DisjointSets slots(S);
+  detail::DisjointSets& slots = scratch.slots;
+  slots.reset(S);
   for (int t = 0; t < T; ++t)
     for (int f = 0; f < 4; ++f) {
       const int u = mesh.neighbors(t, f);
@@ -277,7 +324,9 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
       }
     }
   // Pieces numbered in the order of their first slot.
-  std::vector<int> piece_of_slot(static_cast<size_t>(S), -1), root_piece(static_cast<size_t>(S), -1);
+  auto &piece_of_slot = scratch.piece_of_slot, &root_piece = scratch.root_piece;
+  piece_of_slot.assign(static_cast<size_t>(S), -1);
+  root_piece.assign(static_cast<size_t>(S), -1);
   int P = 0;
   for (int q = 0; q < S; ++q) {
     const int r = slots.find(q);
@@ -287,36 +336,46 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
 
   // Crack contacts between pieces, and piece volumes.
   using Contact = detail::PieceContact<Scalar>;
-  std::vector<Contact> contacts;
+  auto& contacts = scratch.contacts;
+  contacts.clear();
   contacts.reserve(cracks.size());
-  for (const CrackTriangle& c : cracks)
+  for (const auto& c : cracks)
     contacts.push_back({piece_of_slot[static_cast<size_t>(c.slot)], piece_of_slot[static_cast<size_t>(c.other)], c.area});
-  std::vector<Scalar> piece_volume(static_cast<size_t>(P), 0);
-  std::vector<int> piece_owner(static_cast<size_t>(P), -1);
-  std::vector<Scalar> owner_volume(static_cast<size_t>(P), -1);
+  auto& piece_volume = scratch.piece_volume;
+  auto& piece_owner = scratch.piece_owner;
+  auto& owner_volume = scratch.owner_volume;
+  piece_volume.assign(static_cast<size_t>(P), 0);
+  piece_owner.assign(static_cast<size_t>(P), -1);
+  owner_volume.assign(static_cast<size_t>(P), -1);
   for (int q = 0; q < S; ++q) piece_volume[static_cast<size_t>(piece_of_slot[static_cast<size_t>(q)])] += slot_volume[static_cast<size_t>(q)];
   for (int p = 0; p < P; ++p) owner_volume[static_cast<size_t>(p)] = piece_volume[static_cast<size_t>(p)];
   for (int q = 0; q < S; ++q) piece_owner[static_cast<size_t>(piece_of_slot[static_cast<size_t>(q)])] = slot_owner[static_cast<size_t>(q)];
 
   // Merge small pieces, smallest first, into the neighbour with the largest shared crack area.
-  detail::DisjointSets groups(P);
+  detail::DisjointSets& groups = scratch.groups;
+  groups.reset(P);
   const Scalar min_volume = static_cast<Scalar>(settings.min_volume);
   if (min_volume > 0) result.merged = detail::merge_small_pieces(contacts, min_volume, piece_volume, piece_owner, owner_volume, groups);
-  std::vector<int> final_of_group(static_cast<size_t>(P), -1);
+  auto& final_of_group = scratch.final_of_group;
+  final_of_group.assign(static_cast<size_t>(P), -1);
   int F = 0;
   for (int p = 0; p < P; ++p)
     if (groups.find(p) == p) final_of_group[static_cast<size_t>(p)] = F++;
-  std::vector<int> final_of_slot(static_cast<size_t>(S));
+  auto& final_of_slot = scratch.final_of_slot;
+  final_of_slot.resize(static_cast<size_t>(S));
   for (int q = 0; q < S; ++q) final_of_slot[static_cast<size_t>(q)] = final_of_group[static_cast<size_t>(groups.find(piece_of_slot[static_cast<size_t>(q)]))];
   for (const Contact& c : contacts)
     if (groups.find(c.a) != groups.find(c.b)) result.crack_area += c.area;
 
   // The slots of every piece, in slot (so tet) order.
-  std::vector<int> piece_slot_begin(static_cast<size_t>(F) + 1, 0), piece_slots(static_cast<size_t>(S));
+  auto &piece_slot_begin = scratch.piece_slot_begin, &piece_slots = scratch.piece_slots;
+  piece_slot_begin.assign(static_cast<size_t>(F) + 1, 0);
+  piece_slots.resize(static_cast<size_t>(S));
   for (int q = 0; q < S; ++q) ++piece_slot_begin[static_cast<size_t>(final_of_slot[static_cast<size_t>(q)]) + 1];
   for (int p = 0; p < F; ++p) piece_slot_begin[static_cast<size_t>(p) + 1] += piece_slot_begin[static_cast<size_t>(p)];
   {
-    std::vector<int> fill(piece_slot_begin.begin(), piece_slot_begin.end() - 1);
+    auto& fill = scratch.fill;
+    fill.assign(piece_slot_begin.begin(), piece_slot_begin.end() - 1);
     for (int q = 0; q < S; ++q) piece_slots[static_cast<size_t>(fill[static_cast<size_t>(final_of_slot[static_cast<size_t>(q)])]++)] = q;
   }
 
@@ -324,15 +383,12 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   // the parent's boundary (whole faces of uniform tets, face triangles of split ones) and the
   // cracks to other pieces, oriented out of the piece.
   result.pieces.resize(static_cast<size_t>(F));
-  std::vector<int> local_of(static_cast<size_t>(N) + split_position.size(), -1);
-  std::vector<Vec3> nodes;
-  std::vector<std::array<int, 4>> tets;
-  std::vector<int> touched;
-  struct SurfaceTriangle {
-    std::array<int, 3> points;
-    int tag, parent;
-  };
-  std::vector<SurfaceTriangle> triangles;
+  auto& local_of = scratch.local_of;
+  local_of.assign(static_cast<size_t>(N) + split_position.size(), -1);
+  auto& nodes = scratch.nodes;
+  auto& tets = scratch.tets;
+  auto& touched = scratch.touched;
+  auto& triangles = scratch.triangles;
   auto position = [&](int g) -> Vec3 { return g < N ? Vec3(mesh.nodes.row(g).transpose()) : split_position[static_cast<size_t>(g - N)]; };
   for (int p = 0; p < F; ++p) {
     Piece<Scalar>& piece = result.pieces[static_cast<size_t>(p)];
@@ -379,7 +435,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
         if (final_of_slot[static_cast<size_t>(boundary[static_cast<size_t>(b)].slot)] == p)
           triangles.push_back({boundary[static_cast<size_t>(b)].points, TriMesh<Scalar>::kSurfaceTag, t});
       for (int c = crack_begin[static_cast<size_t>(si)]; c < crack_begin[static_cast<size_t>(si) + 1]; ++c) {
-        const CrackTriangle& crack = cracks[static_cast<size_t>(c)];
+        const auto& crack = cracks[static_cast<size_t>(c)];
         const int p1 = final_of_slot[static_cast<size_t>(crack.slot)], p2 = final_of_slot[static_cast<size_t>(crack.other)];
         if (p1 == p2) continue;
         if (p1 == p) triangles.push_back({crack.points, TriMesh<Scalar>::kCrackTag, t});
@@ -413,6 +469,14 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   for (int p = 0; p < P; ++p)
     if (groups.find(p) == p) result.pieces[static_cast<size_t>(final_of_group[static_cast<size_t>(p)])].owner = piece_owner[static_cast<size_t>(p)];
   return result;
+}
+
+/// build_pieces with temporaries of its own.
+template <class Scalar, class OwnerPoint>
+PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point,
+                              const PieceSettings& settings) {
+  PieceScratch<Scalar> scratch;
+  return build_pieces(mesh, owner, std::forward<OwnerPoint>(owner_point), settings, scratch);
 }
 
 }  // namespace fracture

@@ -204,6 +204,7 @@ class FractureSystem {
   int last_parts_ = 1;    // convex parts of the last body created
   double parts_ms_ = 0;   // time in convex_parts since the last reset (ms)
   std::vector<std::string> pending_budgets_, pending_errors_, pending_warnings_;
+  FractureScratch<double> scratch_;  // fracture_body's temporaries, kept between events (update() runs on one thread)
   StepReport report_;
   std::unique_ptr<detail::WorkerThread> worker_;  // last: joined first
 };
@@ -687,7 +688,7 @@ FRACTURE_INLINE void FractureSystem::process(Candidate& c) {
   motion.angular_velocity = R.transpose() * state->angular_velocity;
   Result<FractureResult<double>> fractured = Error{ErrorCode::InternalError, "not run"};
   for (int attempt = 0; attempt < 4; ++attempt) {
-    fractured = fracture_body(body.mesh, energy.value(), body.material, motion, fs);
+    fractured = fracture_body(body.mesh, energy.value(), body.material, motion, fs, scratch_);
     if (!fractured || !fractured->fractured || static_cast<int>(fractured->pieces.size()) <= limit) break;
     fs.max_points = std::max(2, fs.max_points * limit / static_cast<int>(fractured->pieces.size()) - 1);
   }

@@ -9,8 +9,13 @@ namespace fracture::detail {
 
 class DisjointSets {
  public:
-  explicit DisjointSets(int n) : parent_(static_cast<size_t>(n)), size_(static_cast<size_t>(n), 1) {
+  explicit DisjointSets(int n = 0) { reset(n); }
+
+  // n singletons again, keeping the storage.
+  void reset(int n) {
+    parent_.resize(static_cast<size_t>(n));
     std::iota(parent_.begin(), parent_.end(), 0);
+    size_.assign(static_cast<size_t>(n), 1);
   }
 
   int find(int i) {
