@@ -304,7 +304,7 @@ int main(int argc, char** argv) {
               if (d <= 0.25) row.energy_near += energy->energy(t);
               if (d <= 0.5) row.energy_mid += energy->energy(t);
             }
-            row.max_stress = energy->principal_stresses.rows() ? energy->principal_stresses.col(0).maxCoeff() : 0.0;
+            row.max_stress = energy->max_principal_stress;
           }
           rows.push_back(row);
           csv << '"' << row.load << "\"," << row.target << ',' << row.tets << ',' << row.nodes << ',' << row.backend << ',' << row.mode << ','
@@ -337,6 +337,7 @@ int main(int argc, char** argv) {
             for (auto& s : e.stress) s *= cap.displacement_scale;
             for (auto& s : e.strain) s *= cap.displacement_scale;
             e.principal_stresses *= cap.displacement_scale;
+            e.max_principal_stress *= cap.displacement_scale;
           }
           RigidMotion<double> motion;
           motion.center = body->mass.center;

@@ -169,6 +169,7 @@ Outcome naive_landing(const fracture::PreparedBody<double>& body, double speed, 
     for (auto& s : e.stress) s *= cap.displacement_scale;
     for (auto& s : e.strain) s *= cap.displacement_scale;
     e.principal_stresses *= cap.displacement_scale;
+    e.max_principal_stress *= cap.displacement_scale;
   }
   o.energy = e.total;
   fracture::FractureSettings fs;

@@ -85,8 +85,7 @@ int run_impact(const ImpactOptions& o) {
 
   const ContactPatch& p = load->patches.at(0);
   const double max_u = sol->displacements.rowwise().norm().maxCoeff();
-  double max_principal = 0;
-  for (int t = 0; t < energy->principal_stresses.rows(); ++t) max_principal = std::max(max_principal, energy->principal_stresses(t, 0));
+  const double max_principal = std::max(0.0, energy->max_principal_stress);
   std::printf("%s: %d nodes, %d tets, mass %.6g kg, material %s\n", o.mesh.input.c_str(), mesh->num_nodes(), mesh->num_tets(),
               body->mass.mass, o.material.c_str());
   std::printf("  contact at (%.6g, %.6g, %.6g) m (projected %.3g m), approach speed %.4g m/s%s, R* %.4g m, M* %.6g kg\n", p.point.x(),

@@ -170,7 +170,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   r.available_energy = settings.eta * energy.total;
   // Stress criterion: no crack starts where the material holds.
   const double strength = settings.tensile_strength < 0 ? material.tensile_strength : settings.tensile_strength;
-  if (energy.principal_stresses.rows() == T) r.max_principal_stress = static_cast<double>(energy.principal_stresses.col(0).maxCoeff());
+  r.max_principal_stress = energy.max_principal_stress;
   if (strength > 0 && r.max_principal_stress <= strength && !settings.always_break) {
     r.reason = "the largest principal stress (" + std::to_string(r.max_principal_stress * 1e-6) + " MPa) is below the tensile strength (" +
                std::to_string(strength * 1e-6) + " MPa)";

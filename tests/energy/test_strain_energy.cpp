@@ -22,7 +22,7 @@ TEST_CASE("linear strain energy equals half the work of the loads (f.u/2)", "[en
   REQUIRE(load.ok());
   Result<ImpactSolution<double>> sol = solve_impact(body.value(), load->load);
   REQUIRE(sol.ok());
-  Result<StrainEnergy<double>> e = strain_energy(body.value(), sol.value());
+  Result<StrainEnergy<double>> e = strain_energy(body.value(), sol.value(), /*all_principal_stresses=*/true);
   REQUIRE(e.ok());
   const double work = 0.5 * (load->load.forces.array() * sol->displacements.array()).sum();
   CHECK(e->total == Approx(work).epsilon(1e-10));
@@ -32,6 +32,15 @@ TEST_CASE("linear strain energy equals half the work of the loads (f.u/2)", "[en
     CHECK(e->principal_stresses(t, 0) >= e->principal_stresses(t, 1));
     CHECK(e->principal_stresses(t, 1) >= e->principal_stresses(t, 2));
   }
+  // Without them, the largest is found from the tets whose Gershgorin bound reaches the largest
+  // diagonal stress: the same number as a pass over all, and nothing else differs.
+  Result<StrainEnergy<double>> pruned = strain_energy(body.value(), sol.value());
+  REQUIRE(pruned.ok());
+  CHECK(pruned->principal_stresses.rows() == 0);
+  CHECK(e->max_principal_stress == e->principal_stresses.col(0).maxCoeff());
+  CHECK(pruned->max_principal_stress == e->max_principal_stress);
+  CHECK(pruned->total == e->total);
+  CHECK(pruned->energy == e->energy);
   CHECK_FALSE(strain_energy(body->mesh, body->elements, NodalMatrix<double>(NodalMatrix<double>::Zero(3, 3))).ok());
 }
 
@@ -49,8 +58,12 @@ TEST_CASE("uniaxial stress: principal stresses (sigma, 0, 0) and psi = sigma^2 /
     u.row(i) = (Q * (X + stretch.cwiseProduct(X)) - X).transpose();  // stretched, then rotated rigidly
   }
   std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(mesh.num_tets()), Q);
-  Result<StrainEnergy<double>> e = strain_energy(mesh, el.value(), u, &R);
+  Result<StrainEnergy<double>> e = strain_energy(mesh, el.value(), u, &R, /*all_principal_stresses=*/true);
   REQUIRE(e.ok());
+  Result<StrainEnergy<double>> pruned = strain_energy(mesh, el.value(), u, &R);
+  REQUIRE(pruned.ok());
+  CHECK(pruned->max_principal_stress == Approx(sigma).epsilon(1e-9));  // a double root of 0 below it
+  CHECK(pruned->max_principal_stress == e->max_principal_stress);
   for (int t = 0; t < mesh.num_tets(); ++t) {
     CHECK(e->principal_stresses(t, 0) == Approx(sigma).epsilon(1e-9));
     CHECK(std::abs(e->principal_stresses(t, 1)) <= 1e-9 * sigma);

@@ -82,6 +82,7 @@ inline Solved solve(const fracture::PreparedBody<double>& body, const fracture::
       for (auto& s : out.energy.stress) s *= c.displacement_scale;
       for (auto& s : out.energy.strain) s *= c.displacement_scale;
       out.energy.principal_stresses *= c.displacement_scale;
+      out.energy.max_principal_stress *= c.displacement_scale;
     }
   }
   return out;

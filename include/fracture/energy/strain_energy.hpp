@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,9 @@ struct StrainEnergy {
 
   std::vector<Matrix3> strain;  ///< #T: R eps R^T, eps = sym(R^T F) - I (dimensionless), in the frame of the displacements
   std::vector<Matrix3> stress;  ///< #T: Cauchy stress R sigma R^T, sigma = lambda tr(eps) I + 2 mu eps (Pa, tension positive)
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor> principal_stresses;  ///< #T by 3, descending (Pa)
+  /// #T by 3, descending (Pa); empty unless strain_energy was asked for them (all_principal_stresses)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor> principal_stresses;
+  double max_principal_stress = 0;  ///< the largest principal stress of any tet (Pa, tension positive; 0 for no tets)
   Vector energy_density;        ///< #T: psi = sigma : eps / 2 (J/m^3)
   Vector energy;                ///< #T: psi V_e (J)
   double total = 0;             ///< E_S = sum psi V_e (J), accumulated in double
@@ -58,10 +61,16 @@ struct StrainEnergy {
 /// Strain energy of the displacement field `u` (#N by 3, m) with element rotations `rotations`
 /// (#T, from the solve; nullptr: R = I, the linear model's small strain sym(grad u)).
 /// For a linear solution E_S = u^T K u / 2 = f^T u / 2.
+///
+/// The stress criterion needs only the largest principal stress: the eigenvalues are computed
+/// for the tets whose Gershgorin bound (max_i sigma_ii + sum_j!=i |sigma_ij| >= lambda_max) reaches
+/// the largest diagonal stress (<= the maximum), usually a small fraction of them, unless
+/// `all_principal_stresses` asks for every tet's three.
 /// Errors: InvalidArgument for arrays of the wrong size; NonFiniteValue for NaN/Inf displacements.
 template <class Scalar>
 Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements,
-                                           const NodalMatrix<Scalar>& u, const std::vector<typename TetElements<Scalar>::Matrix3>* rotations = nullptr) try {
+                                           const NodalMatrix<Scalar>& u, const std::vector<typename TetElements<Scalar>::Matrix3>* rotations = nullptr,
+                                           bool all_principal_stresses = false) try {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   const int T = elements.num_tets();
   if (u.rows() != mesh.num_nodes()) return Error{ErrorCode::InvalidArgument, "strain_energy: displacements must be #N by 3"};
@@ -70,25 +79,57 @@ Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const Te
   StrainEnergy<Scalar> out;
   out.strain.resize(static_cast<std::size_t>(T));
   out.stress.resize(static_cast<std::size_t>(T));
-  out.principal_stresses.resize(T, 3);
+  if (all_principal_stresses) out.principal_stresses.resize(T, 3);
   out.energy_density.resize(T);
   out.energy.resize(T);
+  // Stress in the element's own frame (the principal stresses are computed from it).
+  auto strain_and_stress = [&](int t, const Matrix3& R, Matrix3& eps, Matrix3& sigma) {
+    eps = detail::corotated_strain(elements.displacement_gradient(mesh, t, u), rotations ? &R : nullptr);
+    sigma = (2 * elements.mu) * eps;
+    sigma.diagonal().array() += elements.lambda * eps.trace();
+  };
+  std::vector<Scalar> bound(all_principal_stresses ? 0 : static_cast<std::size_t>(T));  // Gershgorin's, per tet
+  Scalar largest_diagonal = -std::numeric_limits<Scalar>::infinity(), largest_row_sum = 0;
   double total = 0;
   for (int t = 0; t < T; ++t) {
     const Matrix3 R = rotations ? (*rotations)[static_cast<std::size_t>(t)] : Matrix3::Identity();
-    const Matrix3 eps = detail::corotated_strain(elements.displacement_gradient(mesh, t, u), rotations ? &R : nullptr);
-    Matrix3 sigma = (2 * elements.mu) * eps;
-    sigma.diagonal().array() += elements.lambda * eps.trace();
+    Matrix3 eps, sigma;
+    strain_and_stress(t, R, eps, sigma);
     const Scalar psi = Scalar(0.5) * (sigma.array() * eps.array()).sum();
-    out.strain[static_cast<std::size_t>(t)] = R * eps * R.transpose();
-    out.stress[static_cast<std::size_t>(t)] = R * sigma * R.transpose();
-    const Eigen::Matrix<Scalar, 3, 1> ev = detail::symmetric_eigenvalues(sigma);  // ascending
-    out.principal_stresses.row(t) << ev(2), ev(1), ev(0);
+    // The linear solve's rotations are all the identity: skip the products (the same numbers).
+    const bool rotated = rotations && !R.isIdentity(Scalar(0));
+    out.strain[static_cast<std::size_t>(t)] = rotated ? Matrix3(R * eps * R.transpose()) : eps;
+    out.stress[static_cast<std::size_t>(t)] = rotated ? Matrix3(R * sigma * R.transpose()) : sigma;
+    if (all_principal_stresses) {
+      const Eigen::Matrix<Scalar, 3, 1> ev = detail::symmetric_eigenvalues(sigma);  // ascending
+      out.principal_stresses.row(t) << ev(2), ev(1), ev(0);
+    } else {
+      const Eigen::Matrix<Scalar, 3, 1> row_sum = sigma.cwiseAbs().rowwise().sum();
+      bound[static_cast<std::size_t>(t)] = (sigma.diagonal() + (row_sum - sigma.diagonal().cwiseAbs())).maxCoeff();
+      largest_diagonal = std::max(largest_diagonal, sigma.diagonal().maxCoeff());
+      largest_row_sum = std::max(largest_row_sum, row_sum.maxCoeff());
+    }
     out.energy_density(t) = psi;
     out.energy(t) = psi * elements.volume(t);
     total += static_cast<double>(out.energy(t));
   }
   out.total = total;
+  if (T > 0 && all_principal_stresses) out.max_principal_stress = static_cast<double>(out.principal_stresses.col(0).maxCoeff());
+  if (T > 0 && !all_principal_stresses) {
+    // A tet whose bound is under the largest diagonal stress cannot hold the maximum. The slack
+    // covers the rounding of the bounds and of the eigenvalue solver (<= 1e-8 |sigma|), so the
+    // maximum is the one a pass over every tet finds, bit for bit.
+    const Scalar slack = Scalar(2e-6) * largest_row_sum;
+    Scalar best = -std::numeric_limits<Scalar>::infinity();
+    for (int t = 0; t < T; ++t) {
+      if (bound[static_cast<std::size_t>(t)] + slack < largest_diagonal) continue;
+      const Matrix3 R = rotations ? (*rotations)[static_cast<std::size_t>(t)] : Matrix3::Identity();
+      Matrix3 eps, sigma;
+      strain_and_stress(t, R, eps, sigma);
+      best = std::max(best, detail::symmetric_eigenvalues(sigma)(2));
+    }
+    out.max_principal_stress = static_cast<double>(best);
+  }
   return out;
 } catch (const std::exception& e) {
   return Error{ErrorCode::InternalError, std::string("strain_energy: ") + e.what()};
@@ -96,8 +137,8 @@ Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const Te
 
 /// Strain energy of a solution of solve_impact on `body`.
 template <class Scalar>
-Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, const ImpactSolution<Scalar>& solution) {
-  return strain_energy(body.mesh, body.elements, solution.displacements, &solution.rotations);
+Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, const ImpactSolution<Scalar>& solution, bool all_principal_stresses = false) {
+  return strain_energy(body.mesh, body.elements, solution.displacements, &solution.rotations, all_principal_stresses);
 }
 
 }  // namespace fracture
@@ -105,7 +146,7 @@ Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, con
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
 FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const TetMesh<double>&, const TetElements<double>&, const NodalMatrix<double>&,
-    const std::vector<TetElements<double>::Matrix3>*);
-FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const PreparedBody<double>&, const ImpactSolution<double>&);
+    const std::vector<TetElements<double>::Matrix3>*, bool);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const PreparedBody<double>&, const ImpactSolution<double>&, bool);
 }  // namespace fracture
 #endif

@@ -365,10 +365,12 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
       out.rigid_acceleration = acc;
       out.angular_acceleration = alpha;
       const double rho = body.material.density;
+      std::vector<V3> node_acc(static_cast<std::size_t>(N));  // the rigid acceleration of each node, once (a node is in ~20 tets)
+      for (int i = 0; i < N; ++i) node_acc[static_cast<std::size_t>(i)] = acc + alpha.cross(X(i) - c);
       for (int t = 0; t < mesh.num_tets(); ++t) {
         V3 abar[4], sum = V3::Zero();
         for (int k = 0; k < 4; ++k) {
-          abar[k] = acc + alpha.cross(X(mesh.tets(t, k)) - c);
+          abar[k] = node_acc[static_cast<std::size_t>(mesh.tets(t, k))];
           sum += abar[k];
         }
         const double coef = rho * static_cast<double>(body.elements.volume(t)) / 20;  // consistent mass: rho V (1 + delta_ij) / 20

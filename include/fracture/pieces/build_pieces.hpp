@@ -134,7 +134,7 @@ template <class Scalar = double>
 struct PieceScratch {
   std::vector<int> slot_begin, slot_owner, slot_tet, sub_begin, split_of, boundary_begin, crack_begin;
   std::vector<Scalar> slot_volume, piece_volume, owner_volume;
-  std::vector<std::array<int, 4>> sub_points, split_face_point, tets;
+  std::vector<std::array<int, 4>> sub_points, split_face_point;
   std::vector<detail::BoundaryTriangle> boundary;
   std::vector<detail::CrackTriangle<Scalar>> cracks;
   std::vector<Eigen::Matrix<Scalar, 3, 1>> split_position, nodes;
@@ -386,14 +386,12 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   auto& local_of = scratch.local_of;
   local_of.assign(static_cast<size_t>(N) + split_position.size(), -1);
   auto& nodes = scratch.nodes;
-  auto& tets = scratch.tets;
   auto& touched = scratch.touched;
   auto& triangles = scratch.triangles;
   auto position = [&](int g) -> Vec3 { return g < N ? Vec3(mesh.nodes.row(g).transpose()) : split_position[static_cast<size_t>(g - N)]; };
   for (int p = 0; p < F; ++p) {
     Piece<Scalar>& piece = result.pieces[static_cast<size_t>(p)];
     nodes.clear();
-    tets.clear();
     touched.clear();
     triangles.clear();
     auto local = [&](int g) {
@@ -407,14 +405,23 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     };
     MassMoments<Scalar> moments;
     Scalar volume = 0;
+    // The piece's tets are written straight into its mesh, local indices as they are assigned.
+    Eigen::Index tet_count = 0;
+    for (int i = piece_slot_begin[static_cast<size_t>(p)]; i < piece_slot_begin[static_cast<size_t>(p) + 1]; ++i) {
+      const int q = piece_slots[static_cast<size_t>(i)];
+      tet_count += split_of[static_cast<size_t>(slot_tet[static_cast<size_t>(q)])] < 0 ? 1 : sub_begin[static_cast<size_t>(q) + 1] - sub_begin[static_cast<size_t>(q)];
+    }
+    piece.mesh.tets.resize(tet_count, 4);
+    int* next_tet = piece.mesh.tets.data();  // row-major n x 4
     for (int i = piece_slot_begin[static_cast<size_t>(p)]; i < piece_slot_begin[static_cast<size_t>(p) + 1]; ++i) {
       const int q = piece_slots[static_cast<size_t>(i)];
       const int t = slot_tet[static_cast<size_t>(q)];
       volume += slot_volume[static_cast<size_t>(q)];
       const int si = split_of[static_cast<size_t>(t)];
       if (si < 0) {
-        const std::array<int, 4> l = {local(mesh.tets(t, 0)), local(mesh.tets(t, 1)), local(mesh.tets(t, 2)), local(mesh.tets(t, 3))};
-        tets.push_back(l);
+        int* l = next_tet;
+        next_tet += 4;
+        for (int k = 0; k < 4; ++k) l[k] = local(mesh.tets(t, k));
         moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])], nodes[static_cast<size_t>(l[3])]);
         for (int f = 0; f < 4; ++f)
           if (mesh.neighbors(t, f) < 0)
@@ -425,8 +432,9 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
       }
       for (int k = sub_begin[static_cast<size_t>(q)]; k < sub_begin[static_cast<size_t>(q) + 1]; ++k) {
         const auto& g = sub_points[static_cast<size_t>(k)];
-        const std::array<int, 4> l = {local(g[0]), local(g[1]), local(g[2]), local(g[3])};
-        tets.push_back(l);
+        int* l = next_tet;
+        next_tet += 4;
+        for (int c = 0; c < 4; ++c) l[c] = local(g[static_cast<size_t>(c)]);
         moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])], nodes[static_cast<size_t>(l[3])]);
       }
       // The tet's surface triangles, once for all its slots in this piece (they are consecutive).
@@ -445,8 +453,6 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     for (int g : touched) local_of[static_cast<size_t>(g)] = -1;
     piece.mesh.nodes.resize(static_cast<Eigen::Index>(nodes.size()), 3);
     for (size_t i = 0; i < nodes.size(); ++i) piece.mesh.nodes.row(static_cast<Eigen::Index>(i)) = nodes[i].transpose();
-    piece.mesh.tets.resize(static_cast<Eigen::Index>(tets.size()), 4);
-    std::copy(tets.data()->data(), tets.data()->data() + 4 * tets.size(), piece.mesh.tets.data());  // both row-major n x 4
     piece.volume = volume;
     piece.mass = moments.finish(settings.density);
 

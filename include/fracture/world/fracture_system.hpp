@@ -661,6 +661,7 @@ FRACTURE_INLINE void FractureSystem::process(Candidate& c) {
       for (auto& s : e.stress) s *= cap.displacement_scale;
       for (auto& s : e.strain) s *= cap.displacement_scale;
       e.principal_stresses *= cap.displacement_scale;
+      e.max_principal_stress *= cap.displacement_scale;
     }
   }
   event.strain_energy = energy->total;
