@@ -168,7 +168,9 @@ int main(int argc, char** argv) {
 
     auto solve = [&](fracture::StrainEnergy<double>& energy) {
       auto load = fracture::make_impact_load(body, impact);
-      auto solution = fracture::solve_impact(body, load->load);
+      fracture::SolveSettings solve_settings;
+      solve_settings.compute_residual = false;  // as FractureSystem solves: an engine reads no residual
+      auto solution = fracture::solve_impact(body, load->load, solve_settings);
       energy = fracture::strain_energy(body, solution.value()).value();
     };
     fracture::StrainEnergy<double> energy;

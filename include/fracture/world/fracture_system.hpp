@@ -89,7 +89,13 @@ struct FractureSystemSettings {
   /// an engine may spread a collision over several steps (ODE's soft contacts, small steps).
   double max_impact_duration = 0.05;
   ImpactLoadSettings load;
-  SolveSettings solve;     ///< Linear by default: contacts are taken into the body's rest frame, so no rigid rotation reaches the solve
+  /// Linear by default: contacts are taken into the body's rest frame, so no rigid rotation
+  /// reaches the solve. No equilibrium residual: nothing here reads it (a force pass per impact).
+  SolveSettings solve = [] {
+    SolveSettings s;
+    s.compute_residual = false;
+    return s;
+  }();
   PrepareSettings prepare; ///< solver backend of the factorization
   // --- budgets ---
   int max_events_per_step = 4;    ///< fracture events per update (the strongest impacts first)
