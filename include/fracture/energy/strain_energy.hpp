@@ -96,7 +96,7 @@ Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const Te
     Matrix3 eps, sigma;
     strain_and_stress(t, R, eps, sigma);
     const Scalar psi = Scalar(0.5) * (sigma.array() * eps.array()).sum();
-    // The linear solve's rotations are all the identity: skip the products (the same numbers).
+    // The linear solve's rotations are all the identity: skip the products (the same values, up to the sign of a zero).
     const bool rotated = rotations && !R.isIdentity(Scalar(0));
     out.strain[static_cast<std::size_t>(t)] = rotated ? Matrix3(R * eps * R.transpose()) : eps;
     out.stress[static_cast<std::size_t>(t)] = rotated ? Matrix3(R * sigma * R.transpose()) : sigma;
