@@ -330,15 +330,7 @@ int main(int argc, char** argv) {
           StrainEnergy<double> e = energy.value();
           // Energy consistency, as FractureSystem applies it (cap_energy): E_S <= kinetic energy removed.
           const EnergyCap cap = cap_strain_energy(e.total, removed);
-          if (cap.capped) {
-            e.energy *= cap.energy_scale;
-            e.energy_density *= cap.energy_scale;
-            e.total = cap.energy;
-            for (auto& s : e.stress) s *= cap.displacement_scale;
-            for (auto& s : e.strain) s *= cap.displacement_scale;
-            e.principal_stresses *= cap.displacement_scale;
-            e.max_principal_stress *= cap.displacement_scale;
-          }
+          apply_energy_cap(cap, e);
           RigidMotion<double> motion;
           motion.center = body->mass.center;
           motion.linear_velocity = in.body_velocity + c.impulse / body->mass.mass;

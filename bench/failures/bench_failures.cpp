@@ -161,16 +161,7 @@ Outcome naive_landing(const fracture::PreparedBody<double>& body, double speed, 
   o.contact_time = dt;
   o.impulse = J;
   const double removed = 0.5 * body.mass.mass * speed * speed;  // fully inelastic landing
-  const fracture::EnergyCap cap = fracture::cap_strain_energy(e.total, removed);
-  if (cap.capped) {
-    e.energy *= cap.energy_scale;
-    e.energy_density *= cap.energy_scale;
-    e.total = cap.energy;
-    for (auto& s : e.stress) s *= cap.displacement_scale;
-    for (auto& s : e.strain) s *= cap.displacement_scale;
-    e.principal_stresses *= cap.displacement_scale;
-    e.max_principal_stress *= cap.displacement_scale;
-  }
+  fracture::apply_energy_cap(fracture::cap_strain_energy(e.total, removed), e);
   o.energy = e.total;
   fracture::FractureSettings fs;
   fs.max_points = 32;

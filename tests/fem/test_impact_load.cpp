@@ -201,6 +201,23 @@ TEST_CASE("energy cap: E_S never exceeds the kinetic energy removed", "[energy][
   cap = cap_strain_energy(3.0, -1.0);  // the collision added energy: nothing for fracture
   CHECK(cap.capped);
   CHECK(cap.energy == 0.0);
+  // Applied to a field: energies by the energy scale, stresses by its square root.
+  StrainEnergy<double> field;
+  field.energy = Eigen::VectorXd::Constant(2, 5.0);
+  field.energy_density = Eigen::VectorXd::Constant(2, 50.0);
+  field.total = 10.0;
+  field.stress.assign(2, Eigen::Matrix3d::Identity() * 1e6);
+  field.strain.assign(2, Eigen::Matrix3d::Identity() * 1e-4);
+  field.max_principal_stress = 1e6;
+  apply_energy_cap(cap_strain_energy(10.0, 4.0), field);
+  CHECK(field.total == 4.0);
+  CHECK(field.energy.sum() == Approx(4.0));
+  CHECK(field.energy_density(0) == Approx(20.0));
+  CHECK(field.stress[1](0, 0) == Approx(1e6 * std::sqrt(0.4)));
+  CHECK(field.strain[0](2, 2) == Approx(1e-4 * std::sqrt(0.4)));
+  CHECK(field.max_principal_stress == Approx(1e6 * std::sqrt(0.4)));
+  apply_energy_cap(cap_strain_energy(3.0, 4.0), field);  // under the budget: unchanged
+  CHECK(field.total == 4.0);
   // Kinetic energy lost by a box dropped flat on the ground: m v^2 / 2 for a plastic impact.
   const TetMesh<double> mesh = test::box_mesh(2, 2, 2, 1.0, 1.0, 1.0);
   Result<PreparedBody<double>> body = prepare_body(mesh, Material{1e9, 0.3, 1000, 1});

@@ -74,16 +74,7 @@ inline Solved solve(const fracture::PreparedBody<double>& body, const fracture::
   out.uncapped = out.energy.total;
   if (cap) {
     const double removed = 0.5 * body.mass.mass * in.body_velocity.squaredNorm();
-    const fracture::EnergyCap c = fracture::cap_strain_energy(out.energy.total, removed);
-    if (c.capped) {
-      out.energy.energy *= c.energy_scale;
-      out.energy.energy_density *= c.energy_scale;
-      out.energy.total = c.energy;
-      for (auto& s : out.energy.stress) s *= c.displacement_scale;
-      for (auto& s : out.energy.strain) s *= c.displacement_scale;
-      out.energy.principal_stresses *= c.displacement_scale;
-      out.energy.max_principal_stress *= c.displacement_scale;
-    }
+    fracture::apply_energy_cap(fracture::cap_strain_energy(out.energy.total, removed), out.energy);
   }
   return out;
 }

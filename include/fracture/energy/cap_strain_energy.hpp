@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "fracture/detail/compiled_lib.hpp"
+#include "fracture/energy/strain_energy.hpp"
 #include "fracture/fem/impact_load.hpp"
 #include "fracture/fem/prepared_body.hpp"
 
@@ -39,6 +40,20 @@ inline EnergyCap cap_strain_energy(double strain_energy, double kinetic_energy_r
   cap.energy_scale = budget / strain_energy;
   cap.displacement_scale = std::sqrt(cap.energy_scale);
   return cap;
+}
+
+/// Scales an energy field by the cap: energies by energy_scale (total to cap.energy), strains and
+/// stresses (principal ones included) by displacement_scale. Nothing when the cap did not bite.
+template <class Scalar>
+void apply_energy_cap(const EnergyCap& cap, StrainEnergy<Scalar>& e) {
+  if (!cap.capped) return;
+  e.energy *= cap.energy_scale;
+  e.energy_density *= cap.energy_scale;
+  e.total = cap.energy;
+  for (auto& s : e.stress) s *= cap.displacement_scale;
+  for (auto& s : e.strain) s *= cap.displacement_scale;
+  e.principal_stresses *= cap.displacement_scale;
+  e.max_principal_stress *= cap.displacement_scale;
 }
 
 /// Kinetic energy (J) this body lost to the impulses of `input`: with v+ = v + sum J / m and

@@ -657,19 +657,7 @@ FRACTURE_INLINE void FractureSystem::process(Candidate& c) {
   event.ms.solve = detail::lap_ms(tp);
   event.strain_energy_uncapped = energy->total;
   event.kinetic_energy_removed = removed;
-  if (settings_.cap_energy) {
-    const EnergyCap cap = cap_strain_energy(energy->total, removed);
-    if (cap.capped) {
-      StrainEnergy<double>& e = energy.value();
-      e.energy *= cap.energy_scale;
-      e.energy_density *= cap.energy_scale;
-      e.total = cap.energy;
-      for (auto& s : e.stress) s *= cap.displacement_scale;
-      for (auto& s : e.strain) s *= cap.displacement_scale;
-      e.principal_stresses *= cap.displacement_scale;
-      e.max_principal_stress *= cap.displacement_scale;
-    }
-  }
+  if (settings_.cap_energy) apply_energy_cap(cap_strain_energy(energy->total, removed), energy.value());
   event.strain_energy = energy->total;
   for (const ContactPatch& p : load->patches) event.contact_time = std::max(event.contact_time, p.contact_time);
 
