@@ -188,8 +188,8 @@ add_subdirectory(stability)
 # earlier machine's) and with one thread. The drop tests pin both (Prescott kernels run on every
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
-# db7fd6df3b85c767 (-O1, sanitized).
-set(FRACTURE_REFERENCE_HASH 69f518fe20304b62)
+# other pieces.
+set(FRACTURE_REFERENCE_HASH a5f22f984ad24533)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"

@@ -1,6 +1,7 @@
 // The four-case split of a single tet, both cut placements: volumes, closed regions, cracks.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
@@ -83,14 +84,64 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
       CHECK(region.volume > 0);
       CHECK(closed(region));
     }
-    // Every crack triangle is a face of exactly one sub-tet of each of its two owners.
-    for (int k = 0; k < split.num_cracks; ++k) {
-      auto key = split.cracks[k].points;
+    // Every crack triangle is a face of exactly one sub-tet of each of its two owners, facing
+    // out of its owner's.
+    std::map<int, std::map<std::array<int, 3>, std::array<int, 3>>> expected;  // owner -> its boundary, as listed
+    auto list = [&](int o, const std::array<int, 3>& t) {
+      std::array<int, 3> key = t;
       std::sort(key.begin(), key.end());
-      CHECK(regions[split.cracks[k].owner].faces[key] == 1);
-      CHECK(regions[split.cracks[k].other].faces[key] == 1);
+      CHECK(expected[o].count(key) == 0);
+      expected[o][key] = t;
+    };
+    for (int k = 0; k < split.num_cracks; ++k) {
+      const auto& c = split.cracks[k];
+      CHECK(c.area == Approx(split.triangle_area(c.points)).epsilon(1e-14));
+      list(c.owner, c.points);
+      list(c.other, {c.points[0], c.points[2], c.points[1]});
+    }
+    // The face triangles tile every face of the parent, facing out of it.
+    std::array<double, 4> face_area{};
+    for (int k = 0; k < split.num_face_triangles; ++k) {
+      const auto& ft = split.face_triangles[k];
+      const auto& fv = fracture::kTetFaces[ft.face];
+      const Vec3 n = (x[fv[1]] - x[fv[0]]).cross(x[fv[2]] - x[fv[0]]);
+      const auto& P = split.points;
+      const Vec3 m = (P[ft.points[1]].position - P[ft.points[0]].position).cross(P[ft.points[2]].position - P[ft.points[0]].position);
+      CHECK(m.dot(n) > 0);
+      for (int p : ft.points) CHECK(std::abs(n.normalized().dot(P[p].position - x[fv[0]])) < 1e-12);
+      face_area[ft.face] += m.norm() / 2;
+      list(ft.owner, ft.points);
+    }
+    for (int f = 0; f < 4; ++f) {
+      const auto& fv = fracture::kTetFaces[f];
+      CHECK(face_area[f] == Approx((x[fv[1]] - x[fv[0]]).cross(x[fv[2]] - x[fv[0]]).norm() / 2).epsilon(1e-12));
+    }
+    // ... and with the crack triangles they are each region's whole boundary, as oriented there.
+    for (const auto& [owner, region] : regions) {
+      std::map<std::array<int, 3>, std::array<int, 3>> boundary;
+      for (const auto& [key, count] : region.faces)
+        if (count == 1) boundary[key] = region.oriented.at(key);
+      CHECK(boundary.size() == expected[owner].size());
+      for (const auto& [key, face] : boundary) {
+        REQUIRE(expected[owner].count(key) == 1);
+        const auto& listed = expected[owner][key];
+        // The same cyclic order.
+        const bool same = (face == listed) || (face == std::array<int, 3>{listed[1], listed[2], listed[0]}) ||
+                          (face == std::array<int, 3>{listed[2], listed[0], listed[1]});
+        CHECK(same);
+      }
     }
     CHECK(split.crack_area() > 0);
+    // The point loop's crack area is split_tet's, bit for bit.
+    CHECK(fracture::split_crack_area<double>(ids, x, pattern, [&](int o) { return points[o]; }, settings) == split.crack_area());
+    // Two owners need no interior point: 1+3 is 4 sub-tets and one crack triangle, 2+2 six and two.
+    const size_t owners = distinct.size();
+    const bool one_apart = owners == 2 && std::count(pattern.begin(), pattern.end(), pattern[0]) != 2;
+    if (owners == 2) {
+      CHECK(split.num_points == (one_apart ? 7 : 8));
+      CHECK(split.num_sub_tets == (one_apart ? 4 : 6));
+      CHECK(split.num_cracks == (one_apart ? 1 : 2));
+    }
   }
 }
 

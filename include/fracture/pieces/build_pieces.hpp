@@ -108,7 +108,7 @@ class EdgePointMap {
   size_t size_ = 0;
 };
 
-struct BoundaryTriangle {  // a sub-tet's face on the parent's boundary, outward
+struct BoundaryTriangle {  // a split tet's face triangle on the parent's boundary, outward
   std::array<int, 3> points;
   int slot;
 };
@@ -283,11 +283,10 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
         if (distinct[static_cast<size_t>(q)] == o_) return slot_of_owner[static_cast<size_t>(q)];
       return -1;
     };
-    for (int st = 0; st < s.num_sub_tets; ++st) {
-      const auto& sub = s.sub_tets[static_cast<size_t>(st)];
-      // The sub-tet is (interior, a, b, c), positive: (a, b, c) faces out of it, onto the surface.
-      if (mesh.neighbors(t, sub.face) < 0)
-        boundary.push_back({{g[static_cast<size_t>(sub.points[1])], g[static_cast<size_t>(sub.points[2])], g[static_cast<size_t>(sub.points[3])]}, slot_of(sub.owner)});
+    for (int k = 0; k < s.num_face_triangles; ++k) {
+      const auto& tri = s.face_triangles[static_cast<size_t>(k)];
+      if (mesh.neighbors(t, tri.face) < 0)
+        boundary.push_back({{g[static_cast<size_t>(tri.points[0])], g[static_cast<size_t>(tri.points[1])], g[static_cast<size_t>(tri.points[2])]}, slot_of(tri.owner)});
     }
     for (int c = 0; c < s.num_cracks; ++c) {
       const auto& crack = s.cracks[static_cast<size_t>(c)];

@@ -4,10 +4,17 @@
 //
 // Construction: each face of the tet is divided among the owners of its nodes (a face with two
 // owners by the segment between its two cut edge points, a face with three owners by three
-// segments meeting at a face point); the tet is then the cone from one interior point over
-// those face triangles, and the crack is the cone over the face segments. Each face's division
-// depends only on that face, so neighbouring tets agree; every sub-tet has positive volume as
-// long as the interior point is strictly inside, which the clamping guarantees.
+// segments meeting at a face point). Each face's division depends only on that face, so
+// neighbouring tets agree. With two owners the crack is bounded by cut edge points alone, and
+// each region is tetrahedralized directly: the 1+3 crack is one triangle, the corner one tet and
+// the rest a prism of three; the 2+2 crack is a quadrilateral (two triangles) and each side a
+// prism of three. Both prisms can always be split without a new point, because the diagonals of
+// their quads on the faces run from the lower-id node, which never closes a cycle (the prism of
+// Schonhardt needs one). Those sub-tets are positive for any cut points inside their edges:
+// each volume factors into the parent's and barycentric coordinates in (0, 1). With three or four
+// owners the tet is the cone from one interior point over the face triangles, and the crack the
+// cone over the face segments; every sub-tet is positive as long as the interior point is
+// strictly inside, which the clamping guarantees.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -44,25 +51,33 @@ struct TetSplit {
     Vec3 position;
   };
   struct SubTet {
-    std::array<int, 4> points;  ///< indices into points, positively oriented; points[0] is the interior point
+    std::array<int, 4> points;  ///< indices into points, positively oriented
     int owner;
-    int face;                   ///< the parent's local face (kTetFaces) that points[1..3] lie on
     Scalar volume;              ///< (m^3), positive
   };
-  /// A crack triangle, with the owner on one side (`owner`, whose sub-tet has `opposite` as its
-  /// fourth point) and the other side (`other`). The points are ordered so that the triangle
-  /// faces out of the owner's side (its normal points away from `opposite`).
+  /// A triangle of the division of the parent's face `face` (local, kTetFaces), belonging to
+  /// `owner`'s region and facing out of the parent.
+  struct FaceTriangle {
+    std::array<int, 3> points;
+    int owner;
+    int face;
+  };
+  /// A crack triangle, with the owner on one side (`owner`, one of whose sub-tets has the triangle
+  /// as a face and `opposite` as its fourth point) and the other side (`other`). The points are
+  /// ordered so that the triangle faces out of the owner's side (its normal points away from
+  /// `opposite`).
   struct Crack {
     std::array<int, 3> points;
     int owner, other, opposite;
     Scalar area;  ///< (m^2)
   };
 
-  std::array<Point, 15> points{};  // 4 nodes, <= 6 edge points, <= 4 face points, 1 interior
+  std::array<Point, 15> points{};  // 4 nodes, <= 6 edge points, <= 4 face points, <= 1 interior
   std::array<SubTet, 24> sub_tets{};
+  std::array<FaceTriangle, 24> face_triangles{};
   std::array<Crack, 12> cracks{};
   std::array<int, 4> face_points{};  ///< per local face (kTetFaces): index into points of its face point, -1 when none
-  int num_points = 0, num_sub_tets = 0, num_cracks = 0;
+  int num_points = 0, num_sub_tets = 0, num_face_triangles = 0, num_cracks = 0;
 
   /// Total crack area (m^2), each triangle counted once.
   Scalar crack_area() const {
@@ -173,8 +188,6 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
   };
 
   // Edge points, computed in the order of global ids so both tets on an edge agree exactly.
-  Vec3 edge_sum = Vec3::Zero();
-  int edge_count = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       if (owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)]) continue;
@@ -190,8 +203,6 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
       }
       t = std::clamp(t, c, 1 - c);
       out.edge[i][j] = out.edge[j][i] = x[static_cast<size_t>(p)] + t * (x[static_cast<size_t>(q)] - x[static_cast<size_t>(p)]);
-      edge_sum += out.edge[i][j];
-      ++edge_count;
     }
 
   for (int i = 0; i < 4; ++i) {
@@ -235,13 +246,13 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
     out.face_nodes[f] = s;
   }
 
-  // The interior point: on the owners' common bisector locus where there is one.
+  // The interior point, for three or four owners (two need none): the tet's centroid (Midpoint,
+  // barycentric coordinates 1/4, above any clamp) or the closest point to it on the owners'
+  // common bisector locus (Bisector, clamped).
+  if (out.owners == 2) return out;
   const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
-  Vec3 interior = centroid;
-  if (out.owners == 2) {
-    // The mean of the cut edge points: on the bisector plane (Bisector) or the tet's mid-surface.
-    interior = edge_sum / Scalar(edge_count);
-  } else if (bisector) {
+  out.interior = centroid;
+  if (bisector) {
     Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, out.owners - 1);
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(out.owners - 1);
     for (int k = 1; k < out.owners; ++k) {
@@ -251,24 +262,82 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
       N.col(k - 1) = n;
       d(k - 1) = dk;
     }
-    // Closest point to the centroid on the set equidistant from all owners' points.
     const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> G = N.transpose() * N;
     const Eigen::FullPivLU<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> lu(G);
     if (lu.isInvertible()) {
       const Vec3 candidate = centroid + N * lu.solve(d - N.transpose() * centroid);
-      if (candidate.allFinite()) interior = candidate;
+      if (candidate.allFinite()) out.interior = candidate;
     }
+    out.interior = clamp_in_tet<Scalar>(out.interior, x, c);
   }
-  // Midpoint interior points have known barycentric coordinates: 1/2 and 1/6 (1+3 split: the
-  // mean of the three cut edges' midpoints) or 1/4 (all other cases); clamp_in_tet would return
-  // them unchanged unless the smallest is under the clamp.
-  const Scalar smallest_coordinate = out.owners == 2 && edge_count == 3 ? Scalar(1) / Scalar(6) : Scalar(0.25);
-  if (bisector || smallest_coordinate < c) interior = clamp_in_tet<Scalar>(interior, x, c);
-  out.interior = interior;
   return out;
 }
 
+// A tet with two owners, in local node indices. 1+3: `apart` is the node on its own and
+// rest[0..2] the others in the order of their global ids. 2+2: the pairs {p, q} and {r, s},
+// each with its lower global id first.
+struct TwoOwners {
+  bool one_apart = false;
+  int apart = -1;
+  std::array<int, 3> rest{};
+  int p = -1, q = -1, r = -1, s = -1;
+};
+
+inline TwoOwners two_owners(const std::array<int, 4>& node, const std::array<int, 4>& owner) {
+  TwoOwners out;
+  int with_first = 0;
+  for (int i = 0; i < 4; ++i) with_first += owner[static_cast<size_t>(i)] == owner[0];
+  auto lower_first = [&](int& a, int& b) {
+    if (node[static_cast<size_t>(b)] < node[static_cast<size_t>(a)]) std::swap(a, b);
+  };
+  if (with_first != 2) {
+    out.one_apart = true;
+    for (int i = 0; i < 4; ++i) {
+      int same = 0;
+      for (int j = 0; j < 4; ++j) same += owner[static_cast<size_t>(j)] == owner[static_cast<size_t>(i)];
+      if (same == 1) out.apart = i;
+    }
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      if (i != out.apart) out.rest[static_cast<size_t>(k++)] = i;
+    lower_first(out.rest[0], out.rest[1]);
+    lower_first(out.rest[1], out.rest[2]);
+    lower_first(out.rest[0], out.rest[1]);
+    return out;
+  }
+  out.p = 0;
+  for (int i = 1; i < 4; ++i) {
+    if (owner[static_cast<size_t>(i)] == owner[0]) {
+      out.q = i;
+    } else if (out.r < 0) {
+      out.r = i;
+    } else {
+      out.s = i;
+    }
+  }
+  lower_first(out.p, out.q);
+  lower_first(out.r, out.s);
+  return out;
+}
+
+// The 2+2 crack quadrilateral e(p,r), e(p,s), e(q,s), e(q,r) as two triangles, split along its
+// shorter diagonal (the better-shaped pair; ties take the first).
+template <class Scalar>
+std::array<std::array<std::array<int, 2>, 3>, 2> quad_crack_triangles(const TwoOwners& t, const SplitVec3<Scalar> (&edge)[4][4]) {
+  using E = std::array<int, 2>;
+  const E pr{t.p, t.r}, ps{t.p, t.s}, qs{t.q, t.s}, qr{t.q, t.r};
+  const Scalar d1 = (edge[t.p][t.r] - edge[t.q][t.s]).squaredNorm(), d2 = (edge[t.p][t.s] - edge[t.q][t.r]).squaredNorm();
+  if (d1 <= d2) return {{{pr, ps, qs}, {pr, qs, qr}}};
+  return {{{ps, qs, qr}, {ps, qr, pr}}};
+}
+
+template <class Scalar>
+Scalar triangle_area(const SplitVec3<Scalar>& a, const SplitVec3<Scalar>& b, const SplitVec3<Scalar>& c) {
+  return (b - a).cross(c - a).norm() / Scalar(2);
+}
+
 }  // namespace detail
+
 
 /// The crack area (m^2) of the split of a tet (the same arguments as split_tet): exactly
 /// split_tet(...).crack_area(), bit for bit, without building the split's keyed points,
@@ -279,13 +348,20 @@ Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::
                         OwnerPoint&& owner_point, const SplitSettings& settings) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
-  const Vec3& interior = cut.interior;
-  // The crack triangles (interior, s1, s2), in split_tet's order.
+  // The crack triangles in split_tet's order, each measured from its first point as there.
   Scalar area = 0;
-  auto add = [&](const Vec3& s1, const Vec3& s2) {
-    const Vec3 n = (s1 - interior).cross(s2 - interior);
-    area += n.norm() / Scalar(2);
-  };
+  if (cut.owners == 2) {
+    const detail::TwoOwners two = detail::two_owners(node, owner);
+    if (two.one_apart) {
+      const int b = two.apart;
+      area += detail::triangle_area(cut.edge[b][two.rest[0]], cut.edge[b][two.rest[1]], cut.edge[b][two.rest[2]]);
+      return area;
+    }
+    for (const auto& tri : detail::quad_crack_triangles(two, cut.edge))
+      area += detail::triangle_area(cut.edge[tri[0][0]][tri[0][1]], cut.edge[tri[1][0]][tri[1][1]], cut.edge[tri[2][0]][tri[2][1]]);
+    return area;
+  }
+  const Vec3& interior = cut.interior;
   for (int f = 0; f < 4; ++f) {
     const auto& fv = kTetFaces[static_cast<size_t>(f)];
     const int u = fv[0], v = fv[1], w = fv[2];
@@ -293,11 +369,11 @@ Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::
     if (ou == ov && ov == ow) continue;
     if (cut.has_face[f]) {
       const int corner[3] = {u, v, w};
-      for (int k = 0; k < 3; ++k) add(cut.face[f], cut.edge[corner[k]][corner[(k + 1) % 3]]);
+      for (int k = 0; k < 3; ++k) area += detail::triangle_area(interior, cut.face[f], cut.edge[corner[k]][corner[(k + 1) % 3]]);
     } else {
       const int b = ou == ov ? w : (ou == ow ? v : u);
       const int a = b == u ? v : u, a2 = u + v + w - a - b;
-      add(cut.edge[a][b], cut.edge[a2][b]);
+      area += detail::triangle_area(interior, cut.edge[a][b], cut.edge[a2][b]);
     }
   }
   return area;
@@ -305,14 +381,14 @@ Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::
 
 /// Splits tet `tet` with global node ids `node`, rest positions `x` and node owners `owner`
 /// (at least two distinct). `owner_point(o)` gives fracture point o's position (m), used by
-/// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets are
-/// skipped (for the crack area alone).
+/// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets and face
+/// triangles are skipped (for the crack area alone).
 template <class Scalar, class OwnerPoint>
 void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x,
                const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings, TetSplit<Scalar>& out,
                bool cracks_only = false) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  out.num_points = out.num_sub_tets = out.num_cracks = 0;
+  out.num_points = out.num_sub_tets = out.num_face_triangles = out.num_cracks = 0;
   for (int i = 0; i < 4; ++i) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Node, node[static_cast<size_t>(i)], -1, -1}, x[static_cast<size_t>(i)]};
 
   const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
@@ -336,45 +412,53 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
     out.points[static_cast<size_t>(out.num_points++)] = {
         {SplitPointKind::Face, node[static_cast<size_t>(s[0])], node[static_cast<size_t>(s[1])], node[static_cast<size_t>(s[2])]}, cut.face[f]};
   }
-  const Vec3& interior = cut.interior;
-  const int T = out.num_points;
-  out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Interior, tet, -1, -1}, interior};
+  const int T = cut.owners > 2 ? out.num_points : -1;  // the interior point, when there is one
+  if (T >= 0) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Interior, tet, -1, -1}, cut.interior};
 
   auto position = [&](int i) -> const Vec3& { return out.points[static_cast<size_t>(i)].position; };
-  int current_face = 0;
-  auto add_sub_tet = [&](int a, int b, int cc, int o) {
-    if (cracks_only) return;
-    std::array<int, 4> t = {T, a, b, cc};
+  auto add_sub_tet = [&](int a, int b, int c, int d, int o) {
+    std::array<int, 4> t = {a, b, c, d};
     Scalar volume = tet_signed_volume(position(t[0]), position(t[1]), position(t[2]), position(t[3]));
     if (volume < 0) {
       std::swap(t[2], t[3]);
       volume = -volume;  // exactly the swapped tet's volume: the cross product only changes sign
     }
-    out.sub_tets[static_cast<size_t>(out.num_sub_tets++)] = {t, o, current_face, volume};
+    out.sub_tets[static_cast<size_t>(out.num_sub_tets++)] = {t, o, volume};
   };
-  auto add_crack = [&](int s1, int s2, int o, int other, int opposite) {
-    const Vec3& a = position(T);
+  auto add_crack = [&](int s0, int s1, int s2, int o, int other, int opposite) {
+    const Vec3& a = position(s0);
     const Vec3 n = (position(s1) - a).cross(position(s2) - a);
     if (n.dot(position(opposite) - a) > 0) std::swap(s1, s2);  // out of the owner's side
-    out.cracks[static_cast<size_t>(out.num_cracks++)] = {{T, s1, s2}, o, other, opposite, n.norm() / Scalar(2)};
+    out.cracks[static_cast<size_t>(out.num_cracks++)] = {{s0, s1, s2}, o, other, opposite, n.norm() / Scalar(2)};
   };
 
+  // The division of every face; with an interior point, also the crack segments, in order.
+  struct Segment {
+    int s1, s2, owner, other, opposite;
+  };
+  std::array<Segment, 12> segments{};
+  int num_segments = 0;
   for (int f = 0; f < 4; ++f) {
-    current_face = f;
     const auto& fv = kTetFaces[static_cast<size_t>(f)];
     const int u = fv[0], v = fv[1], w = fv[2];
+    const Vec3 face_normal = (x[static_cast<size_t>(v)] - x[static_cast<size_t>(u)]).cross(x[static_cast<size_t>(w)] - x[static_cast<size_t>(u)]);
+    auto add_face_triangle = [&](int a, int b, int c, int o) {
+      if (cracks_only) return;
+      if ((position(b) - position(a)).cross(position(c) - position(a)).dot(face_normal) < 0) std::swap(b, c);  // outward
+      out.face_triangles[static_cast<size_t>(out.num_face_triangles++)] = {{a, b, c}, o, f};
+    };
     const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
     if (ou == ov && ov == ow) {
-      add_sub_tet(u, v, w, ou);
+      add_face_triangle(u, v, w, ou);
     } else if (face_point[static_cast<size_t>(f)] >= 0) {
       const int F = face_point[static_cast<size_t>(f)];
       const int corner[3] = {u, v, w};
       for (int k = 0; k < 3; ++k) {
         const int a = corner[k], b = corner[(k + 1) % 3], cc = corner[(k + 2) % 3];
         const int oa = owner[static_cast<size_t>(a)];
-        add_sub_tet(a, edge_point[a][b], F, oa);
-        add_sub_tet(a, F, edge_point[a][cc], oa);
-        add_crack(F, edge_point[a][b], oa, owner[static_cast<size_t>(b)], a);
+        add_face_triangle(a, edge_point[a][b], F, oa);
+        add_face_triangle(a, F, edge_point[a][cc], oa);
+        segments[static_cast<size_t>(num_segments++)] = {F, edge_point[a][b], oa, owner[static_cast<size_t>(b)], a};
       }
     } else {
       // Two owners: b is the node on its own, a and a2 share the other owner.
@@ -382,17 +466,59 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
       const int a = b == u ? v : u, a2 = u + v + w - a - b;
       const int ob = owner[static_cast<size_t>(b)], oa = owner[static_cast<size_t>(a)];
       const int eab = edge_point[a][b], ea2b = edge_point[a2][b];
-      add_sub_tet(b, eab, ea2b, ob);
+      add_face_triangle(b, eab, ea2b, ob);
       // The quad (a, a2, e(a2,b), e(a,b)) is split by the diagonal from its lower-id node.
       if (node[static_cast<size_t>(a)] < node[static_cast<size_t>(a2)]) {
-        add_sub_tet(a, a2, ea2b, oa);
-        add_sub_tet(a, ea2b, eab, oa);
+        add_face_triangle(a, a2, ea2b, oa);
+        add_face_triangle(a, ea2b, eab, oa);
       } else {
-        add_sub_tet(a2, a, eab, oa);
-        add_sub_tet(a2, eab, ea2b, oa);
+        add_face_triangle(a2, a, eab, oa);
+        add_face_triangle(a2, eab, ea2b, oa);
       }
-      add_crack(eab, ea2b, ob, oa, b);
+      segments[static_cast<size_t>(num_segments++)] = {eab, ea2b, ob, oa, b};
     }
+  }
+
+  if (T >= 0) {  // three or four owners: the cone from the interior point
+    if (!cracks_only)
+      for (int i = 0; i < out.num_face_triangles; ++i) {
+        const auto& ft = out.face_triangles[static_cast<size_t>(i)];
+        add_sub_tet(T, ft.points[0], ft.points[1], ft.points[2], ft.owner);
+      }
+    for (int i = 0; i < num_segments; ++i) {
+      const Segment& g = segments[static_cast<size_t>(i)];
+      add_crack(T, g.s1, g.s2, g.owner, g.other, g.opposite);
+    }
+    return;
+  }
+  const detail::TwoOwners two = detail::two_owners(node, owner);
+  if (two.one_apart) {  // 1+3: the corner, and the prism m j k / e_m e_j e_k (m the lowest id)
+    const int b = two.apart, m = two.rest[0], j = two.rest[1], k = two.rest[2];
+    const int em = edge_point[b][m], ej = edge_point[b][j], ek = edge_point[b][k];
+    const int ob = owner[static_cast<size_t>(b)], oa = owner[static_cast<size_t>(m)];
+    if (!cracks_only) {
+      add_sub_tet(b, em, ej, ek, ob);
+      add_sub_tet(m, j, k, ek, oa);
+      add_sub_tet(m, j, ej, ek, oa);
+      add_sub_tet(m, em, ej, ek, oa);
+    }
+    add_crack(em, ej, ek, ob, oa, b);
+    return;
+  }
+  // 2+2: each side is the tet (p, q, e(q,r), e(q,s)) and the pyramid from p over the crack quad
+  // (likewise r, s for the other side).
+  const int op = owner[static_cast<size_t>(two.p)], orr = owner[static_cast<size_t>(two.r)];
+  if (!cracks_only) {
+    add_sub_tet(two.p, two.q, edge_point[two.q][two.r], edge_point[two.q][two.s], op);
+    add_sub_tet(two.r, two.s, edge_point[two.s][two.p], edge_point[two.s][two.q], orr);
+  }
+  for (const auto& tri : detail::quad_crack_triangles(two, cut.edge)) {
+    const int c0 = edge_point[tri[0][0]][tri[0][1]], c1 = edge_point[tri[1][0]][tri[1][1]], c2 = edge_point[tri[2][0]][tri[2][1]];
+    if (!cracks_only) {
+      add_sub_tet(two.p, c0, c1, c2, op);
+      add_sub_tet(two.r, c0, c1, c2, orr);
+    }
+    add_crack(c0, c1, c2, op, orr, two.p);
   }
 }
 
