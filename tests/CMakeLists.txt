@@ -189,7 +189,7 @@ add_subdirectory(stability)
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
 # other pieces.
-set(FRACTURE_REFERENCE_HASH a5f22f984ad24533)
+set(FRACTURE_REFERENCE_HASH c17357c83a1c8a1a)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"

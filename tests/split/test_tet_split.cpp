@@ -43,7 +43,9 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
                                               std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{3, 1, 0, 2});
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1, 1);
-  for (int trial = 0; trial < 20; ++trial) {
+  // Many trials: Bisector cut points land anywhere in their clamping ranges, and a cone that is
+  // not star-shaped shows only for some of them (overlapping sub-tets sum to more than the tet).
+  for (int trial = 0; trial < 300; ++trial) {
     std::array<Vec3, 4> x = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
     for (auto& p : x) p += 0.3 * Vec3(U(rng), U(rng), U(rng));
     if (fracture::tet_signed_volume(x[0], x[1], x[2], x[3]) < 0) std::swap(x[2], x[3]);
@@ -51,7 +53,9 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     std::array<Vec3, 4> points;
     for (int o = 0; o < 4; ++o) points[o] = Vec3(U(rng), U(rng), U(rng));
     for (int i = 0; i < 4; ++i) points[pattern[i]] = x[i] + 0.2 * Vec3(U(rng), U(rng), U(rng));
-    const std::array<int, 4> ids = {10 + trial, 40, 7, 99};
+    // Global ids in every order: they pick the faces' diagonals and the cones' apexes.
+    std::array<int, 4> ids = {7, 40, 99, 123};
+    std::shuffle(ids.begin(), ids.end(), rng);
     fracture::TetSplit<double> split;
     fracture::SplitSettings settings;
     settings.placement = placement;
@@ -134,14 +138,18 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     CHECK(split.crack_area() > 0);
     // The point loop's crack area is split_tet's, bit for bit.
     CHECK(fracture::split_crack_area<double>(ids, x, pattern, [&](int o) { return points[o]; }, settings) == split.crack_area());
-    // Two owners need no interior point: 1+3 is 4 sub-tets and one crack triangle, 2+2 six and two.
+    // Only four owners need an interior point. Sub-tets and crack triangles: 1+3 4 and 1, 2+2 6
+    // and 2, 2+1+1 12 and 5, 1+1+1+1 24 and 12.
     const size_t owners = distinct.size();
     const bool one_apart = owners == 2 && std::count(pattern.begin(), pattern.end(), pattern[0]) != 2;
-    if (owners == 2) {
-      CHECK(split.num_points == (one_apart ? 7 : 8));
-      CHECK(split.num_sub_tets == (one_apart ? 4 : 6));
-      CHECK(split.num_cracks == (one_apart ? 1 : 2));
-    }
+    const int interior = 0, nodes = 4;
+    const int expected_points[] = {0, 0, one_apart ? 7 : 8, nodes + 5 + 2, nodes + 6 + 4 + 1};
+    const int expected_sub_tets[] = {0, 0, one_apart ? 4 : 6, 12, 24};
+    const int expected_cracks[] = {0, 0, one_apart ? 1 : 2, 5, 12};
+    CHECK(split.num_points == expected_points[owners] + interior);
+    CHECK(split.num_sub_tets == expected_sub_tets[owners]);
+    CHECK(split.num_cracks == expected_cracks[owners]);
+    CHECK((split.points[split.num_points - 1].key.kind == fracture::SplitPointKind::Interior) == (owners == 4));
   }
 }
 

@@ -5,16 +5,13 @@
 // Construction: each face of the tet is divided among the owners of its nodes (a face with two
 // owners by the segment between its two cut edge points, a face with three owners by three
 // segments meeting at a face point). Each face's division depends only on that face, so
-// neighbouring tets agree. With two owners the crack is bounded by cut edge points alone, and
-// each region is tetrahedralized directly: the 1+3 crack is one triangle, the corner one tet and
-// the rest a prism of three; the 2+2 crack is a quadrilateral (two triangles) and each side a
-// prism of three. Both prisms can always be split without a new point, because the diagonals of
-// their quads on the faces run from the lower-id node, which never closes a cycle (the prism of
-// Schonhardt needs one). Those sub-tets are positive for any cut points inside their edges:
-// each volume factors into the parent's and barycentric coordinates in (0, 1). With three or four
-// owners the tet is the cone from one interior point over the face triangles, and the crack the
-// cone over the face segments; every sub-tet is positive as long as the interior point is
-// strictly inside, which the clamping guarantees.
+// neighbouring tets agree. With two or three owners the crack is made of cut points alone and
+// each region is the cone from one of its nodes over its other boundary triangles: 1+3 is one
+// crack triangle and 1 + 3 sub-tets, 2+2 a crack quadrilateral and 3 + 3, 2+1+1 two
+// quadrilaterals and a triangle and 6 + 3 + 3 (detail::lean_split says why these cones are
+// always valid). With four owners the tet is the cone from one interior point over the face
+// triangles (24 sub-tets), and the crack the cone over the face segments; every sub-tet is
+// positive as long as the interior point is strictly inside, which the clamping guarantees.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -246,10 +243,10 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
     out.face_nodes[f] = s;
   }
 
-  // The interior point, for three or four owners (two need none): the tet's centroid (Midpoint,
+  // The interior point, for four owners (fewer need none): the tet's centroid (Midpoint,
   // barycentric coordinates 1/4, above any clamp) or the closest point to it on the owners'
   // common bisector locus (Bisector, clamped).
-  if (out.owners == 2) return out;
+  if (out.owners < 4) return out;
   const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
   out.interior = centroid;
   if (bisector) {
@@ -273,62 +270,103 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
   return out;
 }
 
-// A tet with two owners, in local node indices. 1+3: `apart` is the node on its own and
-// rest[0..2] the others in the order of their global ids. 2+2: the pairs {p, q} and {r, s},
-// each with its lower global id first.
-struct TwoOwners {
-  bool one_apart = false;
-  int apart = -1;
-  std::array<int, 3> rest{};
-  int p = -1, q = -1, r = -1, s = -1;
+// A split point of a tet with two or three owners, coded: edge(i, j) is the cut point on the
+// edge between local nodes i and j, face(k) the face point of the face opposite node k.
+constexpr int edge_code(int i, int j) { return 4 * i + j; }
+constexpr int face_code(int k) { return 16 + k; }
+
+// The split of a tet with two or three owners, which needs no interior point. The crack is made
+// of triangles of cut points, and each region is the cone from one of its nodes (its apex) over
+// its boundary triangles that do not contain the apex. The apexes and the crack's diagonals are
+// chosen so that every such cone tet's volume is the parent's times a product of barycentric
+// coordinates in (0, 1): positive for any cut points inside their edges and faces. In each
+// region the faces' own diagonals (from the lower-id node of a pair) meet at the apex.
+struct LeanSplit {
+  int regions = 0;
+  std::array<int, 3> apex{};                          // per region, a local node
+  int cracks = 0;
+  std::array<std::array<int, 3>, 5> crack{};          // coded points
+  std::array<int, 5> side{}, other_side{};            // regions on either side (indices into apex)
 };
 
-inline TwoOwners two_owners(const std::array<int, 4>& node, const std::array<int, 4>& owner) {
-  TwoOwners out;
-  int with_first = 0;
-  for (int i = 0; i < 4; ++i) with_first += owner[static_cast<size_t>(i)] == owner[0];
+template <class Scalar>
+LeanSplit lean_split(const std::array<int, 4>& node, const std::array<int, 4>& owner, const SplitVec3<Scalar> (&edge)[4][4]) {
+  LeanSplit out;
   auto lower_first = [&](int& a, int& b) {
     if (node[static_cast<size_t>(b)] < node[static_cast<size_t>(a)]) std::swap(a, b);
   };
-  if (with_first != 2) {
-    out.one_apart = true;
-    for (int i = 0; i < 4; ++i) {
-      int same = 0;
-      for (int j = 0; j < 4; ++j) same += owner[static_cast<size_t>(j)] == owner[static_cast<size_t>(i)];
-      if (same == 1) out.apart = i;
-    }
+  std::array<int, 4> count{};  // per node, the nodes sharing its owner (itself included)
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) count[static_cast<size_t>(i)] += owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)];
+  auto add_crack = [&](std::array<int, 3> t, int side, int other) {
+    out.crack[static_cast<size_t>(out.cracks)] = t;
+    out.side[static_cast<size_t>(out.cracks)] = side;
+    out.other_side[static_cast<size_t>(out.cracks++)] = other;
+  };
+  // The nodes whose owner no other node has: one (1+3), none (2+2) or two (2+1+1).
+  std::array<int, 2> singles{-1, -1};
+  int num_singles = 0;
+  for (int i = 0; i < 4; ++i)
+    if (count[static_cast<size_t>(i)] == 1) singles[static_cast<size_t>(std::min(num_singles++, 1))] = i;
+  if (num_singles == 1) {
+    // 1+3: the corner (apex: the single node b) and the prism of the others (apex: the lowest id
+    // m), the crack one triangle.
+    const int b = singles[0];
+    std::array<int, 3> rest{};
     int k = 0;
     for (int i = 0; i < 4; ++i)
-      if (i != out.apart) out.rest[static_cast<size_t>(k++)] = i;
-    lower_first(out.rest[0], out.rest[1]);
-    lower_first(out.rest[1], out.rest[2]);
-    lower_first(out.rest[0], out.rest[1]);
+      if (i != b) rest[static_cast<size_t>(k++)] = i;
+    lower_first(rest[0], rest[1]);
+    lower_first(rest[1], rest[2]);
+    lower_first(rest[0], rest[1]);
+    out.regions = 2;
+    out.apex = {b, rest[0], -1};
+    add_crack({edge_code(b, rest[0]), edge_code(b, rest[1]), edge_code(b, rest[2])}, 0, 1);
     return out;
   }
-  out.p = 0;
-  for (int i = 1; i < 4; ++i) {
-    if (owner[static_cast<size_t>(i)] == owner[0]) {
-      out.q = i;
-    } else if (out.r < 0) {
-      out.r = i;
+  if (num_singles == 0) {
+    // 2+2: pairs {p, q} and {r, s} (apexes p and r, the lower ids); the crack quadrilateral
+    // e(p,r) e(p,s) e(q,s) e(q,r) split along its shorter diagonal (either keeps both cones valid).
+    int p = 0, q = -1, r = -1, s2 = -1;
+    for (int i = 1; i < 4; ++i) (owner[static_cast<size_t>(i)] == owner[0] ? q : (r < 0 ? r : s2)) = i;
+    lower_first(p, q);
+    lower_first(r, s2);
+    out.regions = 2;
+    out.apex = {p, r, -1};
+    const Scalar d1 = (edge[p][r] - edge[q][s2]).squaredNorm(), d2 = (edge[p][s2] - edge[q][r]).squaredNorm();
+    const int pr = edge_code(p, r), ps = edge_code(p, s2), qs = edge_code(q, s2), qr = edge_code(q, r);
+    if (d1 <= d2) {
+      add_crack({pr, ps, qs}, 0, 1);
+      add_crack({pr, qs, qr}, 0, 1);
     } else {
-      out.s = i;
+      add_crack({ps, qs, qr}, 0, 1);
+      add_crack({ps, qr, pr}, 0, 1);
     }
+    return out;
   }
-  lower_first(out.p, out.q);
-  lower_first(out.r, out.s);
+  // 2+1+1: the pair {a, o} (apex a, the lower id) and the single nodes r, s (their own apexes).
+  // The a|r crack is the quadrilateral e(a,r) e(o,r) F(a) F(o), split along e(a,r)-F(a) (the
+  // other diagonal would not keep the cone from a valid), likewise a|s; the r|s crack is the
+  // triangle F(o) F(a) e(r,s).
+  int a = -1, o = -1;
+  for (int i = 0; i < 4; ++i)
+    if (count[static_cast<size_t>(i)] == 2) (a < 0 ? a : o) = i;
+  lower_first(a, o);
+  const int r = singles[0], s2 = singles[1];
+  out.regions = 3;
+  out.apex = {a, r, s2};
+  add_crack({edge_code(a, r), edge_code(o, r), face_code(a)}, 0, 1);
+  add_crack({edge_code(a, r), face_code(a), face_code(o)}, 0, 1);
+  add_crack({edge_code(a, s2), edge_code(o, s2), face_code(a)}, 0, 2);
+  add_crack({edge_code(a, s2), face_code(a), face_code(o)}, 0, 2);
+  add_crack({face_code(o), face_code(a), edge_code(r, s2)}, 1, 2);
   return out;
 }
 
-// The 2+2 crack quadrilateral e(p,r), e(p,s), e(q,s), e(q,r) as two triangles, split along its
-// shorter diagonal (the better-shaped pair; ties take the first).
+// The position of a coded point.
 template <class Scalar>
-std::array<std::array<std::array<int, 2>, 3>, 2> quad_crack_triangles(const TwoOwners& t, const SplitVec3<Scalar> (&edge)[4][4]) {
-  using E = std::array<int, 2>;
-  const E pr{t.p, t.r}, ps{t.p, t.s}, qs{t.q, t.s}, qr{t.q, t.r};
-  const Scalar d1 = (edge[t.p][t.r] - edge[t.q][t.s]).squaredNorm(), d2 = (edge[t.p][t.s] - edge[t.q][t.r]).squaredNorm();
-  if (d1 <= d2) return {{{pr, ps, qs}, {pr, qs, qr}}};
-  return {{{ps, qs, qr}, {ps, qr, pr}}};
+const SplitVec3<Scalar>& coded_position(const CutPoints<Scalar>& cut, int code) {
+  return code >= 16 ? cut.face[code - 16] : cut.edge[code / 4][code % 4];
 }
 
 template <class Scalar>
@@ -346,35 +384,21 @@ Scalar triangle_area(const SplitVec3<Scalar>& a, const SplitVec3<Scalar>& b, con
 template <class Scalar, class OwnerPoint>
 Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x, const std::array<int, 4>& owner,
                         OwnerPoint&& owner_point, const SplitSettings& settings) {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
   // The crack triangles in split_tet's order, each measured from its first point as there.
   Scalar area = 0;
-  if (cut.owners == 2) {
-    const detail::TwoOwners two = detail::two_owners(node, owner);
-    if (two.one_apart) {
-      const int b = two.apart;
-      area += detail::triangle_area(cut.edge[b][two.rest[0]], cut.edge[b][two.rest[1]], cut.edge[b][two.rest[2]]);
-      return area;
+  if (cut.owners < 4) {
+    const detail::LeanSplit lean = detail::lean_split<Scalar>(node, owner, cut.edge);
+    for (int i = 0; i < lean.cracks; ++i) {
+      const auto& t = lean.crack[static_cast<size_t>(i)];
+      area += detail::triangle_area(detail::coded_position(cut, t[0]), detail::coded_position(cut, t[1]), detail::coded_position(cut, t[2]));
     }
-    for (const auto& tri : detail::quad_crack_triangles(two, cut.edge))
-      area += detail::triangle_area(cut.edge[tri[0][0]][tri[0][1]], cut.edge[tri[1][0]][tri[1][1]], cut.edge[tri[2][0]][tri[2][1]]);
     return area;
   }
-  const Vec3& interior = cut.interior;
+  // Four owners: every face has three, and the crack is the cone from the interior point.
   for (int f = 0; f < 4; ++f) {
-    const auto& fv = kTetFaces[static_cast<size_t>(f)];
-    const int u = fv[0], v = fv[1], w = fv[2];
-    const int ou = owner[static_cast<size_t>(u)], ov = owner[static_cast<size_t>(v)], ow = owner[static_cast<size_t>(w)];
-    if (ou == ov && ov == ow) continue;
-    if (cut.has_face[f]) {
-      const int corner[3] = {u, v, w};
-      for (int k = 0; k < 3; ++k) area += detail::triangle_area(interior, cut.face[f], cut.edge[corner[k]][corner[(k + 1) % 3]]);
-    } else {
-      const int b = ou == ov ? w : (ou == ow ? v : u);
-      const int a = b == u ? v : u, a2 = u + v + w - a - b;
-      area += detail::triangle_area(interior, cut.edge[a][b], cut.edge[a2][b]);
-    }
+    const auto& corner = kTetFaces[static_cast<size_t>(f)];
+    for (int k = 0; k < 3; ++k) area += detail::triangle_area(cut.interior, cut.face[f], cut.edge[corner[static_cast<size_t>(k)]][corner[static_cast<size_t>((k + 1) % 3)]]);
   }
   return area;
 }
@@ -412,7 +436,7 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
     out.points[static_cast<size_t>(out.num_points++)] = {
         {SplitPointKind::Face, node[static_cast<size_t>(s[0])], node[static_cast<size_t>(s[1])], node[static_cast<size_t>(s[2])]}, cut.face[f]};
   }
-  const int T = cut.owners > 2 ? out.num_points : -1;  // the interior point, when there is one
+  const int T = cut.owners == 4 ? out.num_points : -1;  // the interior point, when there is one
   if (T >= 0) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Interior, tet, -1, -1}, cut.interior};
 
   auto position = [&](int i) -> const Vec3& { return out.points[static_cast<size_t>(i)].position; };
@@ -432,11 +456,12 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
     out.cracks[static_cast<size_t>(out.num_cracks++)] = {{s0, s1, s2}, o, other, opposite, n.norm() / Scalar(2)};
   };
 
-  // The division of every face; with an interior point, also the crack segments, in order.
+  // The division of every face, and the segments between owners on the faces with three (the
+  // crack of four owners is the cone over them).
   struct Segment {
     int s1, s2, owner, other, opposite;
   };
-  std::array<Segment, 12> segments{};
+  std::array<Segment, 12> segments{};  // the crack segments on faces with three owners
   int num_segments = 0;
   for (int f = 0; f < 4; ++f) {
     const auto& fv = kTetFaces[static_cast<size_t>(f)];
@@ -475,11 +500,10 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
         add_face_triangle(a2, a, eab, oa);
         add_face_triangle(a2, eab, ea2b, oa);
       }
-      segments[static_cast<size_t>(num_segments++)] = {eab, ea2b, ob, oa, b};
     }
   }
 
-  if (T >= 0) {  // three or four owners: the cone from the interior point
+  if (T >= 0) {  // four owners: the cone from the interior point
     if (!cracks_only)
       for (int i = 0; i < out.num_face_triangles; ++i) {
         const auto& ft = out.face_triangles[static_cast<size_t>(i)];
@@ -491,34 +515,30 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
     }
     return;
   }
-  const detail::TwoOwners two = detail::two_owners(node, owner);
-  if (two.one_apart) {  // 1+3: the corner, and the prism m j k / e_m e_j e_k (m the lowest id)
-    const int b = two.apart, m = two.rest[0], j = two.rest[1], k = two.rest[2];
-    const int em = edge_point[b][m], ej = edge_point[b][j], ek = edge_point[b][k];
-    const int ob = owner[static_cast<size_t>(b)], oa = owner[static_cast<size_t>(m)];
-    if (!cracks_only) {
-      add_sub_tet(b, em, ej, ek, ob);
-      add_sub_tet(m, j, k, ek, oa);
-      add_sub_tet(m, j, ej, ek, oa);
-      add_sub_tet(m, em, ej, ek, oa);
-    }
-    add_crack(em, ej, ek, ob, oa, b);
-    return;
+  // Two or three owners: each region the cone from its apex (see detail::lean_split).
+  const detail::LeanSplit lean = detail::lean_split<Scalar>(node, owner, cut.edge);
+  auto index = [&](int code) { return code >= 16 ? face_point[static_cast<size_t>(code - 16)] : edge_point[code / 4][code % 4]; };
+  std::array<std::array<int, 3>, 5> crack{};
+  for (int i = 0; i < lean.cracks; ++i) {
+    const auto& t = lean.crack[static_cast<size_t>(i)];
+    crack[static_cast<size_t>(i)] = {index(t[0]), index(t[1]), index(t[2])};
+    const int apex = lean.apex[static_cast<size_t>(lean.side[static_cast<size_t>(i)])];
+    add_crack(crack[static_cast<size_t>(i)][0], crack[static_cast<size_t>(i)][1], crack[static_cast<size_t>(i)][2], owner[static_cast<size_t>(apex)],
+              owner[static_cast<size_t>(lean.apex[static_cast<size_t>(lean.other_side[static_cast<size_t>(i)])])], apex);
   }
-  // 2+2: each side is the tet (p, q, e(q,r), e(q,s)) and the pyramid from p over the crack quad
-  // (likewise r, s for the other side).
-  const int op = owner[static_cast<size_t>(two.p)], orr = owner[static_cast<size_t>(two.r)];
-  if (!cracks_only) {
-    add_sub_tet(two.p, two.q, edge_point[two.q][two.r], edge_point[two.q][two.s], op);
-    add_sub_tet(two.r, two.s, edge_point[two.s][two.p], edge_point[two.s][two.q], orr);
-  }
-  for (const auto& tri : detail::quad_crack_triangles(two, cut.edge)) {
-    const int c0 = edge_point[tri[0][0]][tri[0][1]], c1 = edge_point[tri[1][0]][tri[1][1]], c2 = edge_point[tri[2][0]][tri[2][1]];
-    if (!cracks_only) {
-      add_sub_tet(two.p, c0, c1, c2, op);
-      add_sub_tet(two.r, c0, c1, c2, orr);
+  if (cracks_only) return;
+  auto contains = [](const std::array<int, 3>& t, int point) { return t[0] == point || t[1] == point || t[2] == point; };
+  for (int region = 0; region < lean.regions; ++region) {
+    const int apex = lean.apex[static_cast<size_t>(region)], o = owner[static_cast<size_t>(apex)];
+    for (int i = 0; i < out.num_face_triangles; ++i) {
+      const auto& ft = out.face_triangles[static_cast<size_t>(i)];
+      if (ft.owner == o && !contains(ft.points, apex)) add_sub_tet(apex, ft.points[0], ft.points[1], ft.points[2], o);
     }
-    add_crack(c0, c1, c2, op, orr, two.p);
+    for (int i = 0; i < lean.cracks; ++i)
+      if (lean.side[static_cast<size_t>(i)] == region || lean.other_side[static_cast<size_t>(i)] == region) {
+        const auto& t = crack[static_cast<size_t>(i)];
+        add_sub_tet(apex, t[0], t[1], t[2], o);
+      }
   }
 }
 
