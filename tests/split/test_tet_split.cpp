@@ -142,11 +142,10 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     // and 2, 2+1+1 12 and 5, 1+1+1+1 24 and 12.
     const size_t owners = distinct.size();
     const bool one_apart = owners == 2 && std::count(pattern.begin(), pattern.end(), pattern[0]) != 2;
-    const int interior = 0, nodes = 4;
-    const int expected_points[] = {0, 0, one_apart ? 7 : 8, nodes + 5 + 2, nodes + 6 + 4 + 1};
+    const int expected_points[] = {0, 0, one_apart ? 4 + 3 : 4 + 4, 4 + 5 + 2, 4 + 6 + 4 + 1};  // nodes, edges, faces, interior
     const int expected_sub_tets[] = {0, 0, one_apart ? 4 : 6, 12, 24};
     const int expected_cracks[] = {0, 0, one_apart ? 1 : 2, 5, 12};
-    CHECK(split.num_points == expected_points[owners] + interior);
+    CHECK(split.num_points == expected_points[owners]);
     CHECK(split.num_sub_tets == expected_sub_tets[owners]);
     CHECK(split.num_cracks == expected_cracks[owners]);
     CHECK((split.points[split.num_points - 1].key.kind == fracture::SplitPointKind::Interior) == (owners == 4));

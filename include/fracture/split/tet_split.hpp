@@ -376,7 +376,6 @@ Scalar triangle_area(const SplitVec3<Scalar>& a, const SplitVec3<Scalar>& b, con
 
 }  // namespace detail
 
-
 /// The crack area (m^2) of the split of a tet (the same arguments as split_tet): exactly
 /// split_tet(...).crack_area(), bit for bit, without building the split's keyed points,
 /// sub-tets or oriented crack triangles. The point loop of fracture_body needs only this
