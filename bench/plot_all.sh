@@ -16,7 +16,7 @@
 #   bench_fracture --runs 5 --csv bench/results/fracture_event.csv  (a few minutes: the naive loop)
 #   bench_failures --out bench/results                              (when built)
 #   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
-#     3 seeds each, both engines, first fracture only (about an hour on 2 shared cores)
+#     3 seeds each, both engines, first fracture only (73 s on 2 shared cores, 2026-12-18)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
 set -euo pipefail
 
