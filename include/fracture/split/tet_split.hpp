@@ -250,17 +250,17 @@ CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::ar
   const Vec3 centroid = (x[0] + x[1] + x[2] + x[3]) / Scalar(4);
   out.interior = centroid;
   if (bisector) {
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> N(3, out.owners - 1);
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> d(out.owners - 1);
-    for (int k = 1; k < out.owners; ++k) {
+    Eigen::Matrix<Scalar, 3, 3> N;  // the bisector normals between owner 0 and the three others
+    Vec3 d;
+    for (int k = 1; k < 4; ++k) {
       Vec3 n;
       Scalar dk;
       bisector_plane(out.distinct[0], out.distinct[static_cast<size_t>(k)], n, dk);
       N.col(k - 1) = n;
       d(k - 1) = dk;
     }
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> G = N.transpose() * N;
-    const Eigen::FullPivLU<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> lu(G);
+    const Eigen::Matrix<Scalar, 3, 3> G = N.transpose() * N;
+    const Eigen::FullPivLU<Eigen::Matrix<Scalar, 3, 3>> lu(G);
     if (lu.isInvertible()) {
       const Vec3 candidate = centroid + N * lu.solve(d - N.transpose() * centroid);
       if (candidate.allFinite()) out.interior = candidate;
@@ -460,7 +460,7 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
   struct Segment {
     int s1, s2, owner, other, opposite;
   };
-  std::array<Segment, 12> segments{};  // the crack segments on faces with three owners
+  std::array<Segment, 12> segments{};  // with an interior point: the crack segments on the faces
   int num_segments = 0;
   for (int f = 0; f < 4; ++f) {
     const auto& fv = kTetFaces[static_cast<size_t>(f)];
@@ -482,7 +482,7 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
         const int oa = owner[static_cast<size_t>(a)];
         add_face_triangle(a, edge_point[a][b], F, oa);
         add_face_triangle(a, F, edge_point[a][cc], oa);
-        segments[static_cast<size_t>(num_segments++)] = {F, edge_point[a][b], oa, owner[static_cast<size_t>(b)], a};
+        if (T >= 0) segments[static_cast<size_t>(num_segments++)] = {F, edge_point[a][b], oa, owner[static_cast<size_t>(b)], a};
       }
     } else {
       // Two owners: b is the node on its own, a and a2 share the other owner.
