@@ -31,6 +31,8 @@
 #include <optional>
 #include <vector>
 
+#include "fracture/world/convex_hull.hpp"
+
 namespace fracture {
 
 /// An opaque handle of a body in a World. Generation 0 is never issued, so a default-constructed
@@ -52,6 +54,7 @@ struct BodyState {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();          ///< (rad/s)
   double mass = std::numeric_limits<double>::infinity();               ///< (kg); infinity: static or kinematic
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();         ///< about the centre of mass, body axes (kg m^2)
+  bool asleep = false;  ///< the engine has deactivated the body (it rests; Bullet: !isActive(), ODE: disabled)
 };
 
 /// Kinetic energy of a body (J): m|v|^2/2 + w·I w/2; 0 for static or kinematic bodies.
@@ -67,6 +70,10 @@ struct RigidBodyDesc {
   /// hull (it may reduce the points) and shrinks it by the engine's collision margin, so the
   /// collision surface is the hull itself.
   std::vector<std::vector<Eigen::Vector3d>> parts;
+  /// Ready hulls, body frame, each shrunk by World::collision_margin() (see convex_hull.hpp): the
+  /// adapter builds one engine shape per hull as given, without computing a hull. When both are
+  /// given the body has all of them.
+  std::vector<ConvexHull> hulls;
   double mass = 0;                                                  ///< (kg) > 0
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();      ///< about the centre of mass, body axes (kg m^2), each > 0
   Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< of the centre of mass (m)
@@ -76,6 +83,9 @@ struct RigidBodyDesc {
   double friction = 0.5;     ///< Coulomb coefficient (dimensionless)
   double restitution = 0.0;  ///< (dimensionless)
   std::uint64_t sibling_group = 0;  ///< non-zero: see the header comment (pieces of one fracture share one)
+  /// Small debris never collides with other small debris (it still collides with everything
+  /// else): the engine's cost of a heap of crumbs is then that of the crumbs alone.
+  bool small_debris = false;
 };
 
 /// One contact point that carried an impulse during the steps since the last clear.
@@ -102,11 +112,21 @@ class World {
  public:
   virtual ~World() = default;
 
-  /// Creates a dynamic rigid body; an invalid id when the description is unusable (no points,
-  /// mass or inertia not positive and finite).
+  /// Creates a dynamic rigid body; an invalid id when the description is unusable (no parts and
+  /// no hulls, mass or inertia not positive and finite).
   virtual BodyId create_body(const RigidBodyDesc& desc) = 0;
   /// Removes a body the adapter created; ignores invalid or stale ids.
   virtual void destroy_body(BodyId id) = 0;
+  /// Removes `remove` (when valid) and creates count bodies in one call; out[i] receives the id of
+  /// descs[i] (invalid when refused). Adapters use the engine's batch path where it has one; the
+  /// default destroys, then creates one by one.
+  virtual void create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) {
+    destroy_body(remove);
+    for (std::size_t i = 0; i < count; ++i) out[i] = create_body(descs[i]);
+  }
+  /// The margin (m) ready hulls (RigidBodyDesc::hulls) must be shrunk by: the engine's collision
+  /// margin for new bodies (Bullet's), 0 for engines without one (ODE).
+  virtual double collision_margin() const { return 0; }
   /// The state of a tracked body, nullopt for an invalid or stale id.
   virtual std::optional<BodyState> body_state(BodyId id) const = 0;
   /// Contact points with a non-zero impulse since the last clear_contact_events().
