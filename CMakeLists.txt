@@ -32,14 +32,14 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FractureDependencies)
 include(FractureSanitize)   # FRACTURE_SANITIZE=ON|address,undefined|...: must precede every target
 
-# --- core: header-only, C++17, Eigen + tinyobjloader ---------------------------------------
+# --- core: header-only, C++17, Eigen + tinyobjloader + Qhull (libqhull_r) -------------------
 add_library(fracture INTERFACE)
 add_library(fracture::fracture ALIAS fracture)
 target_compile_features(fracture INTERFACE cxx_std_17)
 target_include_directories(fracture INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(fracture INTERFACE Eigen3::Eigen tinyobjloader::tinyobjloader)
+target_link_libraries(fracture INTERFACE Eigen3::Eigen tinyobjloader::tinyobjloader Qhull::qhull_r)
 
 # --- optional components --------------------------------------------------------------------
 set(FRACTURE_COMPONENTS "")

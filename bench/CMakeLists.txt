@@ -36,6 +36,18 @@ elseif(FRACTURE_REQUIRE_ALL_BACKENDS)
   message(FATAL_ERROR "bench_fracture needs voro++ (voro++-dev)")
 endif()
 
+# bench_hulls: collision_hull (Qhull) against the Bullet adapter's shrink_hull, on real pieces.
+if(TARGET fracture::openvdb AND TARGET fracture::bullet)
+  fracture_add_bench(bench_hulls bench_hulls.cpp)
+  target_link_libraries(bench_hulls PRIVATE fracture::openvdb fracture::bullet)
+  if(TARGET fracture::cholmod)
+    target_link_libraries(bench_hulls PRIVATE fracture::cholmod)
+  endif()
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(bench_hulls PRIVATE -Wall -Wextra)
+  endif()
+endif()
+
 # bench_rain: a rain of breakable bodies on the real engines (drop_scene: Bullet and/or ODE).
 if(TARGET drop_scene)
   find_package(CLI11 CONFIG REQUIRED)
@@ -43,6 +55,15 @@ if(TARGET drop_scene)
   target_link_libraries(bench_rain PRIVATE drop_scene CLI11::CLI11)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(bench_rain PRIVATE -Wall -Wextra)
+  endif()
+endif()
+
+# bench_insert: creating debris bodies from ready hulls and from point clouds, in both adapters.
+if(TARGET fracture::bullet AND TARGET fracture::ode)
+  add_executable(bench_insert bench_insert.cpp)
+  target_link_libraries(bench_insert PRIVATE fracture::bullet fracture::ode CLI11::CLI11)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(bench_insert PRIVATE -Wall -Wextra)
   endif()
 endif()
 

@@ -5,6 +5,8 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tinyobjloader REQUIRED CONFIG)
+# Convex hulls of the pieces (fracture/pieces/collision_hull.hpp): Debian's libqhull-dev, reentrant API.
+find_package(Qhull CONFIG REQUIRED)
 
 function(fracture_optional_missing what)
   if(FRACTURE_REQUIRE_ALL_BACKENDS)

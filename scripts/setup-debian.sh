@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas0-pthread
   libopenvdb-dev libtbb-dev libboost-iostreams-dev
-  libtinyobjloader-dev libnanoflann-dev libcli11-dev libstb-dev libtinygltf-dev zlib1g-dev
+  libtinyobjloader-dev libqhull-dev libnanoflann-dev libcli11-dev libstb-dev libtinygltf-dev zlib1g-dev
   libbullet-dev libode-dev catch2 voro++-dev
   python3-matplotlib
   clang libclang-rt-14-dev

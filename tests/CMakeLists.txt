@@ -44,6 +44,7 @@ fracture_add_test_executable(fracture_tests HEADER_ONLY
   fracture/test_fracture_body.cpp
   fracture/test_build_pieces.cpp
   fracture/test_convex_parts.cpp
+  fracture/test_collision_hull.cpp
   mesh/test_make_tet_mesh.cpp
   mesh/test_check_surface.cpp
   mesh/test_io_obj.cpp
@@ -85,6 +86,7 @@ endif()
 if(TARGET fracture::openvdb)
   fracture_add_test_executable(fracture_tests_pipeline
     fracture/test_fracture_pipeline.cpp
+    fracture/test_break_body.cpp
   )
   target_link_libraries(fracture_tests_pipeline PRIVATE fracture::openvdb)
   if(TARGET fracture::cholmod)
@@ -226,7 +228,9 @@ endif()
 # The README's examples build, run, and break their glass cow.
 foreach(example hello_bullet hello_ode)
   if(TARGET ${example})
-    add_test(NAME example:${example} COMMAND ${example})
-    set_tests_properties(example:${example} PROPERTIES PASS_REGULAR_EXPRESSION "broke into [0-9]+ pieces" TIMEOUT ${FRACTURE_TEST_TIMEOUT})
+    # The exit status counts too (a sanitizer report after the line must fail the test).
+    add_test(NAME example:${example} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${example}>" -DEXPECT_RC=0
+      "-DEXPECT_OUTPUT=broke into [0-9]+ pieces" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_output.cmake)
+    set_tests_properties(example:${example} PROPERTIES TIMEOUT ${FRACTURE_TEST_TIMEOUT})
   endif()
 endforeach()

@@ -21,6 +21,7 @@ set_target_properties(fracture_ode PROPERTIES EXPORT_NAME ode POSITION_INDEPENDE
 target_include_directories(fracture_ode PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(fracture_ode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)  # check_hull.hpp
 target_include_directories(fracture_ode PRIVATE ${FRACTURE_LINEARMATH_INCLUDE_DIR})
 target_link_libraries(fracture_ode PUBLIC fracture::fracture fracture_detail::ODE
   PRIVATE ${FRACTURE_LINEARMATH_LIBRARY})

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "energy_ledger.hpp"
 #include "engine_scene.hpp"
@@ -19,6 +20,12 @@ using fracture::BodyState;
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(std::min<double>(v.size() - 1, std::ceil(q * v.size()) - 1))];
 }
 
 }  // namespace
@@ -45,6 +52,7 @@ DropResult run_drop(const DropConfig& c) {
   fracture::FractureSystemSettings settings;
   settings.max_pieces_per_event = c.max_pieces;
   settings.max_tets_per_body = std::max(c.tets, settings.max_tets_per_body);
+  settings.worker_threads = c.threads;
   settings.mesher = [](const fracture::TriMesh<double>& s, int target) {
     fracture::TetrahedralizeSettings t;
     t.target_tets = target;
@@ -78,7 +86,9 @@ DropResult run_drop(const DropConfig& c) {
   std::set<BodyId> family{body.value()};  // the body, or the pieces it became
   std::uint64_t hash = 1469598103934665603ULL;
   EnergyLedger ledger;  // opened at the first fracture
-  double step_ms = 0;
+  double step_ms = 0, world_ms = 0;
+  std::vector<double> frame_ms;  // engine step + update(), per step
+  r.pieces = 1;
   const int steps = static_cast<int>(std::ceil(c.seconds / c.dt - 1e-9));
   DropStep view;
   view.world = &world;
@@ -86,15 +96,20 @@ DropResult run_drop(const DropConfig& c) {
   view.surface = &desc.surface;
   view.world_from_rest = Eigen::Translation3d(desc.position) * desc.orientation;
   if (c.on_step) c.on_step(view);
+  const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) {
+    if (c.pace) std::this_thread::sleep_until(start + std::chrono::duration<double>(k * c.dt));
     std::map<BodyId, BodyState> before;  // the states FractureSystem sees (after the step)
     auto ts = std::chrono::steady_clock::now();
     scene->step(c.dt);
-    step_ms += ms_since(ts);
+    const double engine_ms = ms_since(ts);
+    step_ms += engine_ms;
     for (BodyId id : family)
       if (auto s = world.body_state(id)) before[id] = *s;
     const Energy before_swap = energy_of(world, family);
     const fracture::StepReport& report = system.update();
+    r.max_update_ms = std::max(r.max_update_ms, report.ms);
+    frame_ms.push_back(engine_ms + report.ms);
     for (const auto& b : report.budgets) r.budgets.push_back(b);
     r.unbroken += static_cast<int>(report.unbroken.size());
     for (const auto& u : report.unbroken)
@@ -102,7 +117,11 @@ DropResult run_drop(const DropConfig& c) {
     for (const fracture::FractureEvent& e : report.events) {
       if (!family.count(e.parent)) continue;
       family.erase(e.parent);
-      for (const auto& p : e.pieces) family.insert(p.id);
+      r.pieces += static_cast<int>(e.pieces.size()) - 1;
+      for (const auto& p : e.pieces)
+        if (p.id.valid()) family.insert(p.id), ++r.bodies_created;
+      r.insert_latency_steps = std::max(r.insert_latency_steps, e.latency_steps);
+      world_ms += e.ms.world;
       for (unsigned char byte : std::string(reinterpret_cast<const char*>(&e.hash), sizeof e.hash)) hash = (hash ^ byte) * 1099511628211ULL;
       r.fracture_ms += e.ms.total;
       r.ms_load += e.ms.load;
@@ -112,9 +131,16 @@ DropResult run_drop(const DropConfig& c) {
       r.ms_pieces += e.ms.pieces;
       r.ms_velocity += e.ms.velocity;
       r.ms_world += e.ms.world;
-      r.ms_parts += e.ms.parts;
+      r.ms_shapes += e.ms.shapes;
       r.collision_parts += e.collision_parts;
       r.event_depths.push_back(e.depth);
+      {  // SPEC §7: the swap adds E_S - E_F of kinetic energy, no more (dust takes its share out of the world)
+        double pieces_ke = 0;
+        for (const auto& p : e.pieces)
+          if (auto s = world.body_state(p.id)) pieces_ke += fracture::kinetic_energy(*s);
+        const double allowed = fracture::kinetic_energy(before.at(e.parent)) + e.strain_energy - e.fracture_energy;
+        r.max_swap_energy_excess = std::max(r.max_swap_energy_excess, (pieces_ke - allowed) / std::max(allowed, 1e-30));
+      }
       if (r.events++ == 0) {
         r.strain_energy = e.strain_energy;
         r.fracture_energy = e.fracture_energy;
@@ -126,6 +152,9 @@ DropResult run_drop(const DropConfig& c) {
           if (auto s = world.body_state(p.id)) {
             mass += s->mass;
             momentum += s->mass * s->linear_velocity;
+          } else if (p.dust) {  // not simulated: as the event reports it
+            mass += p.mass;
+            momentum += p.mass * p.linear_velocity;
           }
         const Eigen::Vector3d parent_momentum = parent.mass * parent.linear_velocity;
         r.mass_rel_error = std::abs(mass - body_mass) / body_mass;
@@ -147,8 +176,11 @@ DropResult run_drop(const DropConfig& c) {
     r.max_energy_ratio = std::max(r.max_energy_ratio, ledger.ratio(now, 0));
   }
   r.fractured = r.events > 0;
-  r.pieces = static_cast<int>(family.size());
+  for (BodyId id : family) r.bodies += world.body_state(id) ? 1 : 0;
   r.step_ms = steps > 0 ? step_ms / steps : 0;
+  r.p99_step_ms = percentile(frame_ms, 0.99);
+  r.max_step_ms = percentile(frame_ms, 1.0);
+  r.world_us_per_piece = r.bodies_created > 0 ? 1000 * world_ms / r.bodies_created : 0;
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(r.fractured ? hash : 0));
   r.hash = buffer;

@@ -40,6 +40,10 @@ struct DropConfig {
   double seconds = 2;          ///< simulated time after the release (s)
   int tets = 10000;            ///< target tets of the body
   int max_pieces = 256;        ///< points (pieces) per event
+  int threads = -1;            ///< FractureSystemSettings::worker_threads (-1: one per hardware thread; 0: synchronous)
+  /// Step at the engine's rate (sleep until each step's wall-clock time, as a game's frame loop
+  /// does) instead of as fast as possible: the workers then have the time a game gives them.
+  bool pace = false;
   /// The mesh's frame in the world (z up). Default: OBJ's y up turned to z up.
   Eigen::Quaterniond orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitX()));
   std::function<void(fracture::FractureSystemSettings&)> tune;  ///< adjusts the system's settings (budgets, ...)
@@ -50,18 +54,28 @@ struct DropResult {
   int tets = 0;
   bool fractured = false;
   int events = 0;
-  int pieces = 0;                 ///< bodies at the end that came from the dropped one (1: unbroken)
+  int pieces = 0;                 ///< pieces the dropped body became, dust included (1: unbroken)
+  int bodies = 0;                 ///< of them, bodies in the world at the end
   double strain_energy = 0;       ///< of the first event, after the cap (J)
   double fracture_energy = 0;     ///< of the first event (J)
   double fracture_ms = 0;         ///< all fracture events (ms)
-  double ms_load = 0, ms_solve = 0, ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0, ms_world = 0, ms_parts = 0;  ///< summed per phase
+  double ms_load = 0, ms_solve = 0, ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0, ms_world = 0, ms_shapes = 0;  ///< summed per phase
   double impact_speed_change = 0; ///< |J| / m of the first event (m/s)
   double mass_rel_error = 0;      ///< pieces' mass against the body's, first event
   double momentum_rel_error = 0;  ///< pieces' momentum right after insertion against the parent's, first event
+  /// Largest (pieces' kinetic energy just after a swap - the parent's just before - (E_S - E_F)) /
+  /// (the parent's + E_S - E_F) over the events: <= 0 up to rounding (SPEC §7; dust leaves the world).
+  double max_swap_energy_excess = -1;
   double max_energy_ratio = 0;    ///< see README: kinetic energy against what fracture gave plus potential energy lost
   int collision_parts = 0;        ///< convex hulls of all pieces created
   double prepare_ms = 0;          ///< meshing and factorization of the body (ms)
   double step_ms = 0;             ///< mean engine step (ms)
+  double max_update_ms = 0;       ///< longest FractureSystem::update() (ms)
+  double p99_step_ms = 0;         ///< 99th percentile of engine step + update() (ms)
+  double max_step_ms = 0;         ///< longest engine step + update() (ms)
+  int insert_latency_steps = 0;   ///< most update()s from an impact's decision to its pieces' insertion
+  int bodies_created = 0;         ///< pieces' bodies created by all events
+  double world_us_per_piece = 0;  ///< simulation-thread time of the swaps per body created (us)
   std::string hash = "0";         ///< of every event's pieces, in order
   std::vector<int> event_depths;  ///< depth of each event (0: the dropped body, 1: one of its pieces, ...)
   std::vector<std::string> budgets;  ///< every budget message the system reported

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", c.seconds, "Simulated time (s)");
   app.add_option("--tets", c.tets, "Target number of tets of the body");
   app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
+  app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
+  bool no_pace = false;
+  app.add_flag("--no-pace", no_pace, "Step as fast as possible instead of at the engine's rate (a single drop paces by default; sweeps never)");
   int max_depth = -1;
   app.add_option("--max-depth", max_depth, "Fracture generations: 1 = only the dropped body breaks (default 2: its pieces too)");
   drop::SweepSpec sweep;
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
   if (!(c.size > 1e-3 && c.size < 1e3)) return fail("--size must be in (1e-3, 1e3) m");
   if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
+  if (c.threads < -1 || c.threads > 256) return fail("--threads must be in [-1, 256]");
   if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
   if (max_depth != -1) c.tune = [max_depth](fracture::FractureSystemSettings& s) { s.max_depth = max_depth; };
   if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness")
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
     std::printf("%s\n", json.str().c_str());
     return kOk;
   }
+  c.pace = !no_pace;
   const drop::DropResult r = drop::run_drop(c);
   if (!r.error.empty()) return fail(r.error);
   const double Gc = c.toughness > 0 ? c.toughness : c.material.toughness;
@@ -143,12 +148,15 @@ int main(int argc, char** argv) {
               c.material_name.c_str(), Gc, r.tets, c.height, c.engine.c_str(), c.dt, static_cast<unsigned long long>(c.seed));
   if (r.fractured)
     std::printf("  broke into %d pieces in %d event(s); first impact: speed change %.3g m/s, strain energy %.4g J, crack energy %.4g J\n"
-                "  fracture %.2f ms (load %.2f, solve %.2f, points %.2f, split %.2f, pieces %.2f, velocity %.2f, world %.2f of which parts %.2f); "
-                "preparation %.1f ms; mean step %.3f ms\n"
-                "  mass error %.2e, momentum error %.2e, max energy ratio %.4f; %d convex parts\n",
+                "  fracture %.2f ms: on the workers load %.2f, solve %.2f, points %.2f, split %.2f, pieces %.2f, velocity %.2f, shapes %.2f; "
+                "on the simulation thread %.2f (%.1f us per body, %d bodies); preparation %.1f ms\n"
+                "  steps (engine + update): mean engine %.3f ms, p99 %.2f ms, max %.2f ms; longest update() %.2f ms; pieces entered %d "
+                "steps after their impact\n"
+                "  mass error %.2e, momentum error %.2e, swap energy excess %.1e, max energy ratio %.4f; %d convex parts\n",
                 r.pieces, r.events, r.impact_speed_change, r.strain_energy, r.fracture_energy, r.fracture_ms, r.ms_load, r.ms_solve,
-                r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_world, r.ms_parts, r.prepare_ms, r.step_ms, r.mass_rel_error,
-                r.momentum_rel_error, r.max_energy_ratio, r.collision_parts);
+                r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_shapes, r.ms_world, r.world_us_per_piece, r.bodies_created,
+                r.prepare_ms, r.step_ms, r.p99_step_ms, r.max_step_ms, r.max_update_ms, r.insert_latency_steps, r.mass_rel_error,
+                r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio, r.collision_parts);
   else
     std::printf("  did not break%s%s (preparation %.1f ms, mean step %.3f ms)\n", r.unbroken ? ": " : "", r.first_unbroken_reason.c_str(),
                 r.prepare_ms, r.step_ms);
@@ -169,7 +177,9 @@ int main(int argc, char** argv) {
   json.add("height", c.height).add("dt", c.dt).add("seed", static_cast<long long>(c.seed)).add("fractured", r.fractured);
   json.add("events", r.events).add("pieces", r.pieces).add("strain_energy", r.strain_energy).add("fracture_energy", r.fracture_energy);
   json.add("fracture_ms", r.fracture_ms).add("mass_rel_error", r.mass_rel_error).add("momentum_rel_error", r.momentum_rel_error);
-  json.add("max_energy_ratio", r.max_energy_ratio).add("hash", r.hash);
+  json.add("max_swap_energy_excess", r.max_swap_energy_excess).add("max_energy_ratio", r.max_energy_ratio).add("hash", r.hash);
+  json.add("threads", c.threads).add("paced", c.pace).add("max_update_ms", r.max_update_ms).add("p99_step_ms", r.p99_step_ms);
+  json.add("max_step_ms", r.max_step_ms).add("insert_latency_steps", r.insert_latency_steps).add("world_us_per_piece", r.world_us_per_piece);
   std::printf("%s\n", json.str().c_str());
   return kOk;
 }

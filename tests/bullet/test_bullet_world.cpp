@@ -5,9 +5,12 @@
 #include <fracture/bullet/bullet_world.hpp>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <random>
 #include <set>
+#include <string>
 
 using fracture::BodyId;
 using fracture::RigidBodyDesc;
@@ -216,10 +219,11 @@ TEST_CASE("BulletWorld box dropped from 1 m without restitution: the impact impu
 }
 
 TEST_CASE("BulletWorld sliding box: the friction impulse opposes the velocity", "[bullet]") {
-  const bool two_directions = GENERATE(false, true);  // Bullet's default is one friction direction
+  const bool two_directions = GENERATE(false, true);  // Bullet's default is one, make_default's two
   INFO("SOLVER_USE_2_FRICTION_DIRECTIONS " << two_directions);
   auto w = BulletWorld::make_default();
-  if (two_directions) w->dynamics_world().getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  int& mode = w->dynamics_world().getSolverInfo().m_solverMode;
+  mode = two_directions ? mode | SOLVER_USE_2_FRICTION_DIRECTIONS : mode & ~SOLVER_USE_2_FRICTION_DIRECTIONS;
   w->add_ground_plane({0, 0, 1}, 0);  // friction 1: the box's 0.5 is the contact's (Bullet multiplies)
   const double m = 1.5, mu = 0.5, dt = 1.0 / 60;
   RigidBodyDesc d = cube_desc(0.1, m, {0, 0, 0.1});
@@ -276,10 +280,13 @@ TEST_CASE("BulletWorld a stack of hull boxes rests at its exact heights and fall
   w->add_static_box({5, 5, 0.5}, {0, 0, -0.5});
   std::vector<BodyId> ids;
   for (int k = 0; k < 3; ++k) ids.push_back(w->create_body(cube_desc(0.1, 1, {0, 0, 0.101 + 0.2 * k})));
-  run(*w, 6.0, 1.0 / 60);
+  // Hull boxes on a box rock at up to 0.1 m/s (both friction modes); this stack sleeps after
+  // 6.5 s with make_default's two friction directions, 5.5 s with one (measured).
+  run(*w, 8.0, 1.0 / 60);
   for (int k = 0; k < 3; ++k) {
     CHECK(w->body_state(ids[k])->position.z() == Approx(0.1 + 0.2 * k).margin(1.5e-3));
     CHECK(w->rigid_body(ids[k])->getActivationState() == ISLAND_SLEEPING);
+    CHECK(w->body_state(ids[k])->asleep);
   }
 }
 
@@ -496,4 +503,275 @@ TEST_CASE("BulletWorld validates helper and step arguments", "[bullet]") {
   btBoxShape shape(btVector3(1, 1, 1));
   btRigidBody outside(1, nullptr, &shape);
   CHECK_FALSE(w->adopt(&outside).valid());  // not in the world
+}
+
+// --- ready hulls, batched creation, sleeping, small debris -------------------------------------
+
+namespace {
+
+// A box hull ready for the world: its polytope is the box shrunk by `margin` (8 vertices, 6 quads
+// counter-clockwise from outside), so that polytope + margin is the box of half extents `half`.
+fracture::ConvexHull box_hull(const Vector3d& half, double margin) {
+  fracture::ConvexHull h;
+  const Vector3d inner = half - Vector3d::Constant(margin);
+  for (int i = 0; i < 8; ++i)
+    h.vertices.emplace_back((i & 1 ? 1 : -1) * inner.x(), (i & 2 ? 1 : -1) * inner.y(), (i & 4 ? 1 : -1) * inner.z());
+  h.face_vertices = {1, 3, 7, 5, 0, 4, 6, 2, 2, 6, 7, 3, 0, 1, 5, 4, 4, 5, 7, 6, 0, 2, 3, 1};  // +x -x +y -y +z -z
+  for (int f = 0; f < 6; ++f) {
+    Vector3d n = Vector3d::Zero();
+    n[f / 2] = f % 2 ? -1 : 1;
+    h.planes.emplace_back(n.x(), n.y(), n.z(), inner[f / 2]);
+    h.face_offsets.push_back(4 * f);
+  }
+  h.face_offsets.push_back(24);
+  h.margin = margin;
+  h.inner_radius = half.minCoeff();
+  return h;
+}
+
+RigidBodyDesc ready_box_desc(const Vector3d& half, double mass, const Vector3d& position, double margin) {
+  RigidBodyDesc d = box_desc(half, mass, position);
+  d.parts.clear();
+  d.hulls.push_back(box_hull(half, margin));
+  return d;
+}
+
+// Kinetic energy of the bodies relative to their common centre of mass (J): what pushing each
+// other apart gives them.
+double internal_energy(const BulletWorld& w, const std::vector<BodyId>& ids) {
+  double m = 0, ke = 0;
+  Vector3d p = Vector3d::Zero();
+  for (BodyId id : ids) {
+    const fracture::BodyState s = *w.body_state(id);
+    m += s.mass;
+    p += s.mass * s.linear_velocity;
+    ke += fracture::kinetic_energy(s);
+  }
+  return ke - 0.5 * p.squaredNorm() / m;
+}
+
+// A convex piece of debris: n points on an ellipsoid of semi-axes in [size/4, size/2] (all hull
+// vertices), with the mass properties of that ellipsoid at 2500 kg/m^3.
+RigidBodyDesc debris_desc(std::mt19937& rng, double size, const Vector3d& position) {
+  std::uniform_real_distribution<double> u(0.5, 1);
+  std::normal_distribution<double> n;
+  const Vector3d a = 0.5 * size * Vector3d(u(rng), u(rng), u(rng));
+  RigidBodyDesc d;
+  d.parts.resize(1);
+  for (int i = 0, count = 16 + int(rng() % 17); i < count; ++i) {
+    const double x = n(rng), y = n(rng), z = n(rng);
+    d.parts[0].push_back(Vector3d(x, y, z).normalized().cwiseProduct(a));
+  }
+  d.mass = 2500 * 4.0 / 3 * M_PI * a.prod();
+  const Vector3d s = a.cwiseProduct(a);
+  d.principal_inertia = d.mass / 5 * Vector3d(s.y() + s.z(), s.x() + s.z(), s.x() + s.y());
+  d.position = position;
+  d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(u(rng) * 12, Vector3d(n(rng), n(rng), n(rng)).normalized()));
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("BulletWorld a body from a ready hull rests at its geometric height and carries its weight", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  const BodyId ground = w->add_ground_plane({0, 0, 1}, 0);
+  const double margin = w->collision_margin(), m = 0.8, dt = 1.0 / 60;
+  CHECK(margin == Approx(fracture::bullet::BodySettings{}.hull.margin));
+  const Vector3d half(0.1, 0.07, 0.05);
+  const BodyId box = w->create_body(ready_box_desc(half, m, {0, 0, half.z() + 0.001}, margin));
+  REQUIRE(box.valid());
+  // The hull as given: no hull computation, no reduction, its margin.
+  const auto* shape = dynamic_cast<const btConvexHullShape*>(w->rigid_body(box)->getCollisionShape());
+  REQUIRE(shape != nullptr);
+  CHECK(shape->getNumPoints() == 8);
+  CHECK(double(shape->getMargin()) == Approx(margin));
+  CHECK(double(shape->getUnscaledPoints()[7].x()) == Approx(half.x() - margin));
+  CHECK(double(w->rigid_body(box)->getCcdMotionThreshold()) == Approx(half.z()));  // inner_radius
+  run(*w, 1.0, dt);
+  w->step(dt);
+  CHECK(w->body_state(box)->position.z() == Approx(half.z()).margin(1e-3));  // stated tolerance: 1 mm
+  CHECK(impulse_on(*w, box).z() == Approx(m * g * dt).epsilon(1e-3));
+  for (const fracture::ContactEvent& e : w->contact_events()) CHECK(e.b == ground);
+}
+
+TEST_CASE("BulletWorld a ready hull and the point cloud of the same box rest at the same height", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  w->add_static_box({0.5, 0.5, 0.1}, {3, 0, 0.1});
+  const Vector3d half(0.05, 0.03, 0.02);  // debris-sized: the margin (4 mm) is a fifth of its thickness
+  const double margin = w->collision_margin();
+  const BodyId ready = w->create_body(ready_box_desc(half, 0.2, {0, 0, 0.021}, margin));
+  const BodyId cloud = w->create_body(box_desc(half, 0.2, {1, 0, 0.021}));
+  const BodyId ready_on_box = w->create_body(ready_box_desc(half, 0.2, {3, 0, 0.221}, margin));
+  const BodyId cloud_on_box = w->create_body(box_desc(half, 0.2, {3.3, 0, 0.221}));
+  run(*w, 1.0, 1.0 / 60);
+  const double z_ready = w->body_state(ready)->position.z(), z_cloud = w->body_state(cloud)->position.z();
+  CHECK(z_ready == Approx(half.z()).margin(1e-3));
+  CHECK(z_ready == Approx(z_cloud).margin(2e-4));
+  CHECK(w->body_state(ready_on_box)->position.z() == Approx(0.2 + half.z()).margin(1e-3));
+  CHECK(w->body_state(ready_on_box)->position.z() == Approx(w->body_state(cloud_on_box)->position.z()).margin(2e-4));
+}
+
+TEST_CASE("BulletWorld rejects unusable ready hulls with a clear last_error", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  const RigidBodyDesc good = ready_box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1}, w->collision_margin());
+  REQUIRE(w->create_body(good).valid());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<std::function<void(fracture::ConvexHull&)>, std::string>> bad = {
+      {[](fracture::ConvexHull& h) { h.vertices.resize(3); }, "fewer than 4 vertices"},
+      {[&](fracture::ConvexHull& h) { h.vertices[2].y() = nan; }, "not finite"},
+      {[](fracture::ConvexHull& h) { h.face_offsets.pop_back(); }, "face_offsets"},
+      {[](fracture::ConvexHull& h) { h.face_vertices[5] = 8; }, "does not exist"},
+      {[](fracture::ConvexHull& h) { h.planes[1].head<3>() *= 2; }, "unit"},
+      {[](fracture::ConvexHull& h) { h.face_offsets[1] = 2; }, "fewer than 3 vertices"},
+      {[](fracture::ConvexHull& h) { h.margin = -0.001; }, "margin"}};
+  for (const auto& [edit, message] : bad) {
+    RigidBodyDesc d = good;
+    edit(d.hulls[0]);
+    CHECK_FALSE(w->create_body(d).valid());
+    CHECK_THAT(w->last_error(), Catch::Contains("create_body") && Catch::Contains(message));
+  }
+  RigidBodyDesc none = good;
+  none.hulls.clear();
+  CHECK_FALSE(w->create_body(none).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("no parts and no hulls"));
+  CHECK(w->body_count() == 1);
+}
+
+TEST_CASE("BulletWorld create_bodies removes the parent and creates the pieces in one call", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  const BodyId parent = w->create_body(cube_desc(0.2, 8, {0, 0, 0.2}));
+  std::vector<RigidBodyDesc> descs;
+  for (int i = 0; i < 5; ++i)
+    descs.push_back(ready_box_desc(Vector3d::Constant(0.05), 0.5 + i, {0.3 * i, 0, 0.05}, w->collision_margin()));
+  descs[2].mass = 0;  // refused: its id is invalid, the others are made
+  std::vector<BodyId> out(descs.size());
+  w->create_bodies(descs.data(), descs.size(), parent, out.data());
+  CHECK_FALSE(w->body_state(parent).has_value());
+  CHECK_FALSE(out[2].valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("mass"));
+  std::set<BodyId> distinct;
+  double mass = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (i == 2) continue;
+    REQUIRE(out[i].valid());
+    distinct.insert(out[i]);
+    mass += w->body_state(out[i])->mass;
+  }
+  CHECK(distinct.size() == 4);
+  CHECK(mass == Approx(0.5 + 1.5 + 3.5 + 4.5).epsilon(1e-6));
+  CHECK(w->body_count() == 5);  // the ground and four pieces
+  run(*w, 0.5, 1.0 / 60);
+  for (BodyId id : distinct) CHECK(w->body_state(id)->position.z() == Approx(0.05).margin(1e-3));
+}
+
+TEST_CASE("BulletWorld siblings created overlapping in one create_bodies call do not push apart", "[bullet]") {
+  for (std::uint64_t group_b : {4, 5}) {
+    auto w = BulletWorld::make_default();  // free fall: no ground
+    const double margin = w->collision_margin();
+    std::vector<RigidBodyDesc> descs = {ready_box_desc(Vector3d::Constant(0.1), 1, {0, 0, 0}, margin),
+                                        ready_box_desc(Vector3d::Constant(0.1), 1, {0.15, 0, 0}, margin)};
+    descs[0].sibling_group = 4;
+    descs[1].sibling_group = group_b;
+    std::vector<BodyId> ids(2);
+    w->create_bodies(descs.data(), 2, BodyId{}, ids.data());
+    run(*w, 0.5, 1.0 / 60);
+    INFO("group of b " << group_b);
+    if (group_b == 4) {
+      CHECK(internal_energy(*w, ids) < 1e-9);
+      CHECK(w->body_state(ids[0])->linear_velocity.z() == Approx(-g * 0.5).epsilon(1e-4));  // falling freely
+    } else {
+      CHECK(internal_energy(*w, ids) > 1e-3);  // control: penetration recovery pushes them apart
+    }
+  }
+}
+
+TEST_CASE("BulletWorld a box dropped on the ground falls asleep, a sliding one stays awake", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  const double h = 0.01;  // a 2 cm cube of debris
+  const BodyId dropped = w->create_body(ready_box_desc(Vector3d::Constant(h), 0.02, {0, 0, h + 0.1}, 0.002));
+  RigidBodyDesc slider = ready_box_desc(Vector3d::Constant(h), 0.02, {0, 1, h}, 0.002);
+  slider.friction = 0;  // frictionless: it keeps sliding
+  slider.linear_velocity = {0.5, 0, 0};
+  const BodyId sliding = w->create_body(slider);
+  run(*w, 1.0, 1.0 / 60);  // landed at 0.14 s
+  CHECK_FALSE(w->body_state(dropped)->asleep);
+  run(*w, 2.5, 1.0 / 60);  // T = 3.5 s: Bullet sleeps a body 2 s after it came to rest
+  CHECK(w->body_state(dropped)->asleep);
+  CHECK(w->body_state(dropped)->position.z() == Approx(h).margin(1e-3));
+  CHECK(fracture::kinetic_energy(*w->body_state(dropped)) == 0);
+  const fracture::BodyState s = *w->body_state(sliding);
+  CHECK_FALSE(s.asleep);
+  CHECK(s.linear_velocity.x() == Approx(0.5).epsilon(1e-3));
+  CHECK(s.position.x() == Approx(0.5 * 3.5).epsilon(1e-2));
+}
+
+TEST_CASE("BulletWorld a heap of centimetre debris falls asleep within a couple of seconds", "[bullet]") {
+  // At 240 Hz substeps: such heaps (12 seeds) slept 2.9-5.1 s after their drop. At 60 Hz a
+  // piece of a heap twitches (> 5 cm/s at its rim) in about 1 % of its steps, and Bullet sleeps
+  // an island only once all its bodies have been still for 2 s: they took 3.7-11.5 s (isolated
+  // pieces sleep at 60 Hz within 5 s, see the next test).
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<BodyId> ids;
+  for (int i = 0; i < 30; ++i) {  // 1-5 cm pieces dropped from up to 25 cm onto each other
+    const double size = 0.01 * std::pow(5.0, u(rng));
+    ids.push_back(w->create_body(debris_desc(rng, size, {0.15 * u(rng), 0.15 * u(rng), 0.05 + 0.2 * u(rng)})));
+  }
+  auto count_asleep = [&] {
+    int n = 0;
+    for (BodyId id : ids) n += w->body_state(id)->asleep;
+    return n;
+  };
+  for (int frame = 0; frame < 60; ++frame) w->step(1.0 / 60, 4, 1.0 / 240);
+  CHECK(count_asleep() == 0);  // still settling after 1 s
+  for (int frame = 0; frame < 5 * 60; ++frame) w->step(1.0 / 60, 4, 1.0 / 240);
+  CHECK(count_asleep() == int(ids.size()));  // T = 6 s
+  for (BodyId id : ids) CHECK(w->body_state(id)->position.z() > 0);
+}
+
+TEST_CASE("BulletWorld isolated centimetre debris falls asleep at 60 Hz", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<BodyId> ids;
+  for (int i = 0; i < 30; ++i) {  // 1-10 cm pieces, 0.5 m apart, dropped from 1 cm
+    const double size = 0.01 * std::pow(10.0, u(rng));
+    ids.push_back(w->create_body(debris_desc(rng, size, {0.5 * (i % 6), 0.5 * (i / 6), 0.06})));
+  }
+  run(*w, 5.0, 1.0 / 60);
+  int asleep = 0;
+  for (BodyId id : ids) asleep += w->body_state(id)->asleep;
+  CHECK(asleep == int(ids.size()));  // with one friction direction, 1-2 cm pieces tumble in place instead
+}
+
+TEST_CASE("BulletWorld small debris passes through small debris and rests on everything else", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  w->add_ground_plane({0, 0, 1}, 0);
+  const double h = 0.02, margin = w->collision_margin();
+  auto crumb = [&](const Vector3d& at, bool small) {
+    RigidBodyDesc d = ready_box_desc(Vector3d::Constant(h), 0.05, at, margin);
+    d.small_debris = small;
+    return w->create_body(d);
+  };
+  const BodyId lower = crumb({0, 0, h}, true), upper = crumb({0.005, 0, 3 * h + 0.05}, true);
+  // A normal box of 20 cm (Bullet lets a 4 cm hull box sink through a 4 cm hull box at 60 Hz,
+  // small debris or not) and a static box.
+  const BodyId base = w->create_body(ready_box_desc(Vector3d::Constant(0.1), 1, {1, 0, 0.1}, margin));
+  const BodyId on_base = crumb({1.02, 0, 0.2 + h + 0.05}, true);
+  w->add_static_box({0.1, 0.1, 0.1}, {2, 0, 0.1});
+  const BodyId on_static = crumb({2, 0.03, 0.2 + h + 0.05}, true);
+  run(*w, 2.0, 1.0 / 60);
+  CHECK(w->body_state(upper)->position.z() == Approx(h).margin(1e-3));  // went through `lower` to the ground
+  CHECK(w->body_state(lower)->position.z() == Approx(h).margin(1e-3));
+  CHECK(w->body_state(on_base)->position.z() == Approx(0.2 + h).margin(1e-3));  // rests on the normal box
+  CHECK(w->body_state(base)->position.z() == Approx(0.1).margin(1e-3));
+  CHECK(w->body_state(on_static)->position.z() == Approx(0.2 + h).margin(1e-3));
+  CHECK(w->rigid_body(upper)->getBroadphaseHandle()->m_collisionFilterGroup == btBroadphaseProxy::DebrisFilter);
+  CHECK(w->rigid_body(base)->getBroadphaseHandle()->m_collisionFilterGroup == btBroadphaseProxy::DefaultFilter);
 }

@@ -1,13 +1,17 @@
 // fracture::ode::OdeWorld against the real ODE: ids, mass properties, contact impulses and their
 // conventions, resting and stacking with the adapter's convex contacts, friction, sibling groups,
-// and a user-driven stepping loop.
+// a user-driven stepping loop, ready hulls, batched creation, sleeping and small debris.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fracture/ode/ode_world.hpp>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
+#include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -59,6 +63,16 @@ BodyState state(const OdeWorld& w, BodyId id) {
 
 double angle_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b) * 180 / M_PI;
+}
+
+// make_default's world with auto-disable off, for tests that read the contacts of bodies resting
+// longer than BodySettings::sleeping_time (a disabled body's contacts are not solved: no events).
+std::unique_ptr<OdeWorld> never_sleeping_world() {
+  auto w = OdeWorld::make_default();
+  OdeWorld::BodySettings s;
+  s.sleeping_time = INFINITY;
+  w->set_body_settings(s);
+  return w;
 }
 
 }  // namespace
@@ -133,7 +147,7 @@ TEST_CASE("ode body_state reports the mass, inertia, pose and velocities given",
 }
 
 TEST_CASE("ode a box at rest on the ground receives m g dt upwards", "[ode]") {
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   REQUIRE(w->add_ground_plane());
   const double m = 1;
   const BodyId id = w->create_body(box_desc({0.1, 0.1, 0.1}, m, {0, 0, 0.1}));
@@ -189,7 +203,7 @@ TEST_CASE("ode a falling box reports the impulse of its impact", "[ode]") {
 }
 
 TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   w->add_ground_plane();
   const Vector3d h(0.1, 0.1, 0.1);
   const BodyId lower = w->create_body(box_desc(h, 1, {0, 0, 0.1}));
@@ -224,7 +238,7 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
 }
 
 TEST_CASE("ode a compound body and a hull of a noisy cloud rest at their geometric height", "[ode]") {
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   w->add_ground_plane();
   // Two boxes side by side in one body: the centre of mass (the origin) is outside both parts.
   RigidBodyDesc d = box_desc({0.2, 0.1, 0.1}, 2, {0, 0, 0.1});
@@ -437,7 +451,7 @@ TEST_CASE("ode adopt tracks a user's body without owning it", "[ode]") {
 }
 
 TEST_CASE("ode a hull of many vertices is reduced and still rests at its size", "[ode]") {
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   w->add_ground_plane();
   RigidBodyDesc d;
   std::mt19937 rng(3);
@@ -465,7 +479,7 @@ TEST_CASE("ode a hull of many vertices is reduced and still rests at its size", 
 }
 
 TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]") {
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   w->add_ground_plane();
   w->add_static_box({0.5, 0.05, 0.3}, {0, 0.4, 0.3});
   std::mt19937 rng(11);
@@ -512,7 +526,7 @@ TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]"
 TEST_CASE("ode a rotated box cloud with points along its edges makes a valid hull", "[ode]") {
   // Points on the hull's edges are collinear in double precision; the hull computer's rounded grid
   // turns them into sliver faces, which the adapter removes (a tet mesh's straight crack edges do this).
-  auto w = OdeWorld::make_default();
+  auto w = never_sleeping_world();
   w->add_ground_plane();
   const Vector3d h(0.1, 0.07, 0.05);
   std::mt19937 rng(5);
@@ -645,4 +659,319 @@ TEST_CASE("ode two default worlds stepped at once in two threads each give the o
     CHECK(second == alone);
   }
   CHECK(alone.front() == Approx(0.1).margin(2e-3));  // resting on the ground
+}
+
+// --- ready hulls, batched creation, sleeping, small debris -------------------------------------
+
+namespace {
+
+// A box hull as FractureSystem would hand it to ODE: margin 0, 8 vertices, 6 quads
+// counter-clockwise from outside, unit outward planes.
+fracture::ConvexHull box_hull(const Vector3d& half, double margin = 0) {
+  fracture::ConvexHull h;
+  const Vector3d inner = half - Vector3d::Constant(margin);
+  h.vertices = box_points(inner);
+  h.face_vertices = {1, 3, 7, 5, 0, 4, 6, 2, 2, 6, 7, 3, 0, 1, 5, 4, 4, 5, 7, 6, 0, 2, 3, 1};  // +x -x +y -y +z -z
+  for (int f = 0; f < 6; ++f) {
+    Vector3d n = Vector3d::Zero();
+    n[f / 2] = f % 2 ? -1 : 1;
+    h.planes.emplace_back(n.x(), n.y(), n.z(), inner[f / 2]);
+    h.face_offsets.push_back(4 * f);
+  }
+  h.face_offsets.push_back(24);
+  h.margin = margin;
+  h.inner_radius = half.minCoeff();
+  return h;
+}
+
+RigidBodyDesc ready_box_desc(const Vector3d& half, double mass, const Vector3d& position) {
+  RigidBodyDesc d = box_desc(half, mass, position);
+  d.parts.clear();
+  d.hulls = {box_hull(half)};
+  return d;
+}
+
+// Kinetic energy relative to the bodies' common centre of mass (J).
+double internal_energy(const OdeWorld& w, const std::vector<BodyId>& ids) {
+  double m = 0, ke = 0;
+  Vector3d p = Vector3d::Zero();
+  for (BodyId id : ids) {
+    const BodyState s = state(w, id);
+    m += s.mass;
+    p += s.mass * s.linear_velocity;
+    ke += fracture::kinetic_energy(s);
+  }
+  return ke - 0.5 * p.squaredNorm() / m;
+}
+
+// A convex piece of debris: 16-32 points on an ellipsoid of semi-axes in [size/4, size/2] (all
+// hull vertices), with that ellipsoid's mass properties at 2500 kg/m^3.
+RigidBodyDesc debris_desc(std::mt19937& rng, double size, const Vector3d& position) {
+  std::uniform_real_distribution<double> u(0.5, 1);
+  std::normal_distribution<double> n;
+  const Vector3d a = 0.5 * size * Vector3d(u(rng), u(rng), u(rng));
+  RigidBodyDesc d;
+  d.parts.resize(1);
+  for (int i = 0, count = 16 + int(rng() % 17); i < count; ++i) {
+    const double x = n(rng), y = n(rng), z = n(rng);
+    d.parts[0].push_back(Vector3d(x, y, z).normalized().cwiseProduct(a));
+  }
+  d.mass = 2500 * 4.0 / 3 * M_PI * a.prod();
+  const Vector3d s = a.cwiseProduct(a);
+  d.principal_inertia = d.mass / 5 * Vector3d(s.y() + s.z(), s.x() + s.z(), s.x() + s.y());
+  d.position = position;
+  const double x = n(rng), y = n(rng), z = n(rng);
+  d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(12 * u(rng), Vector3d(x, y, z).normalized()));
+  return d;
+}
+
+void run(OdeWorld& w, double seconds) {
+  for (int i = 0, n = int(std::lround(seconds / kDt)); i < n; ++i) {
+    w.step(kDt);
+    w.clear_contact_events();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("ode a body from a ready hull rests at its geometric height and carries its weight", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  CHECK(w->collision_margin() == 0);
+  const Vector3d half(0.1, 0.07, 0.05);
+  const double m = 0.8;
+  const BodyId lower = w->create_body(ready_box_desc(half, m, {0, 0, half.z()}));
+  const BodyId upper = w->create_body(ready_box_desc(half, m, {0.02, 0.01, 3 * half.z()}));  // the SAT path
+  REQUIRE(lower.valid());
+  REQUIRE(upper.valid());
+  run(*w, 1.0);
+  w->step(kDt);
+  CHECK(state(*w, lower).position.z() == Approx(half.z()).margin(1e-3));  // stated tolerance: 1 mm
+  CHECK(state(*w, upper).position.z() == Approx(3 * half.z()).margin(1e-3));
+  CHECK(angle_deg(state(*w, upper).orientation, Eigen::Quaterniond::Identity()) < 0.1);
+  Vector3d from_ground = Vector3d::Zero();
+  int points = 0;
+  for (const ContactEvent& e : w->contact_events())
+    if (e.a == lower && !e.b.valid()) from_ground += e.impulse, ++points;
+  CHECK(points == OdeWorld::kMaxContactsPerPair);
+  CHECK(from_ground.z() == Approx(2 * m * kG * kDt).epsilon(1e-3));
+  CHECK(impulse_on(*w, upper).z() == Approx(m * kG * kDt).epsilon(1e-3));
+}
+
+TEST_CASE("ode a ready hull and the point cloud of the same box rest at the same height", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  REQUIRE(w->add_static_box({0.5, 0.5, 0.1}, {3, 0, 0.1}));
+  const Vector3d half(0.05, 0.03, 0.02);
+  const BodyId ready = w->create_body(ready_box_desc(half, 0.2, {0, 0, 0.021}));
+  const BodyId cloud = w->create_body(box_desc(half, 0.2, {1, 0, 0.021}));
+  const BodyId ready_on_box = w->create_body(ready_box_desc(half, 0.2, {3, 0, 0.221}));
+  const BodyId cloud_on_box = w->create_body(box_desc(half, 0.2, {3.3, 0, 0.221}));
+  run(*w, 1.0);
+  CHECK(state(*w, ready).position.z() == Approx(half.z()).margin(1e-3));
+  CHECK(state(*w, ready).position.z() == Approx(state(*w, cloud).position.z()).margin(1e-5));
+  CHECK(state(*w, ready_on_box).position.z() == Approx(0.2 + half.z()).margin(1e-3));
+  CHECK(state(*w, ready_on_box).position.z() == Approx(state(*w, cloud_on_box).position.z()).margin(1e-5));
+}
+
+TEST_CASE("ode a ready hull with a margin is used by its vertices (Bullet's shrunk hull)", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  RigidBodyDesc d = ready_box_desc(Vector3d::Constant(0.05), 0.5, {0, 0, 0.05});
+  d.hulls = {box_hull(Vector3d::Constant(0.05), 0.004)};
+  const BodyId id = w->create_body(d);
+  REQUIRE(id.valid());
+  run(*w, 1.0);
+  CHECK(state(*w, id).position.z() == Approx(0.046).margin(1e-4));  // the polytope, without the margin
+}
+
+TEST_CASE("ode rejects unusable descriptions and ready hulls with a clear last_error", "[ode]") {
+  auto w = OdeWorld::make_default();
+  const RigidBodyDesc good = ready_box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1});
+  REQUIRE(w->create_body(good).valid());
+  CHECK(w->last_error().empty());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::pair<std::function<void(fracture::ConvexHull&)>, std::string>> bad = {
+      {[](fracture::ConvexHull& h) { h.vertices.resize(3); }, "fewer than 4 vertices"},
+      {[&](fracture::ConvexHull& h) { h.vertices[2].y() = nan; }, "not finite"},
+      {[](fracture::ConvexHull& h) { h.face_offsets.pop_back(); }, "face_offsets"},
+      {[](fracture::ConvexHull& h) { h.face_vertices[5] = 8; }, "does not exist"},
+      {[](fracture::ConvexHull& h) { h.planes[1].head<3>() *= 2; }, "unit"},
+      {[](fracture::ConvexHull& h) { std::reverse(h.face_vertices.begin(), h.face_vertices.begin() + 4); },
+       "clockwise"},
+      {[](fracture::ConvexHull& h) {  // the -z face missing: an open surface
+         h.planes.pop_back();
+         h.face_offsets.pop_back();
+         h.face_vertices.resize(20);
+       }, "shared by exactly two faces"},
+      {[](fracture::ConvexHull& h) { h.planes[0].w() = -0.2; }, "strictly inside"}};
+  for (const auto& [edit, message] : bad) {
+    RigidBodyDesc d = good;
+    edit(d.hulls[0]);
+    CHECK_FALSE(w->create_body(d).valid());
+    CHECK_THAT(w->last_error(), Catch::Contains("create_body") && Catch::Contains(message));
+  }
+  RigidBodyDesc none = good;
+  none.hulls.clear();
+  CHECK_FALSE(w->create_body(none).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("no parts and no hulls"));
+  RigidBodyDesc light = good;
+  light.mass = 0;
+  CHECK_FALSE(w->create_body(light).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("mass"));
+}
+
+TEST_CASE("ode create_bodies removes the parent and creates the pieces in one call", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  const BodyId parent = w->create_body(box_desc({0.2, 0.2, 0.2}, 8, {0, 0, 0.2}));
+  std::vector<RigidBodyDesc> descs;
+  for (int i = 0; i < 5; ++i) descs.push_back(ready_box_desc(Vector3d::Constant(0.05), 0.5 + i, {0.3 * i, 0, 0.05}));
+  descs[2].mass = 0;  // refused: its id is invalid, the others are made
+  std::vector<BodyId> out(descs.size());
+  w->create_bodies(descs.data(), descs.size(), parent, out.data());
+  CHECK_FALSE(w->body_state(parent));
+  CHECK(w->body(parent) == nullptr);
+  CHECK_FALSE(out[2].valid());
+  std::set<BodyId> distinct;
+  double mass = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (i == 2) continue;
+    REQUIRE(out[i].valid());
+    distinct.insert(out[i]);
+    mass += state(*w, out[i]).mass;
+  }
+  CHECK(distinct.size() == 4);
+  CHECK(mass == Approx(0.5 + 1.5 + 3.5 + 4.5).epsilon(1e-12));
+  CHECK(dSpaceGetNumGeoms(w->space()) == 5);  // the ground and four pieces: the parent is gone
+  run(*w, 0.5);
+  for (BodyId id : distinct) CHECK(state(*w, id).position.z() == Approx(0.05).margin(1e-3));
+}
+
+TEST_CASE("ode siblings created overlapping in one create_bodies call do not push each other apart", "[ode]") {
+  for (std::uint64_t group_b : {4, 5}) {
+    auto w = OdeWorld::make_default();  // free fall: no ground
+    std::vector<RigidBodyDesc> descs = {ready_box_desc(Vector3d::Constant(0.1), 1, {0, 0, 0}),
+                                        ready_box_desc(Vector3d::Constant(0.1), 1, {0.15, 0, 0})};
+    descs[0].sibling_group = 4;
+    descs[1].sibling_group = group_b;
+    std::vector<BodyId> ids(2);
+    w->create_bodies(descs.data(), 2, BodyId{}, ids.data());
+    run(*w, 0.5);
+    INFO("group of b " << group_b);
+    if (group_b == 4) {
+      CHECK(internal_energy(*w, ids) < 1e-12);
+      CHECK(state(*w, ids[0]).linear_velocity.z() == Approx(-kG * 0.5).epsilon(1e-9));  // falling freely
+    } else {
+      CHECK(internal_energy(*w, ids) > 1e-3);  // control: the contacts push them apart
+    }
+  }
+}
+
+TEST_CASE("ode a box dropped on the ground falls asleep and wakes when hit, a sliding one stays awake", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane(Vector3d::UnitZ(), 0, 0.5);
+  const double h = 0.01;  // a 2 cm cube of debris
+  const BodyId dropped = w->create_body(ready_box_desc(Vector3d::Constant(h), 0.02, {0, 0, h + 0.1}));
+  RigidBodyDesc slider = ready_box_desc(Vector3d::Constant(h), 0.02, {0, 1, h});
+  slider.friction = 0;  // frictionless: it keeps sliding
+  slider.linear_velocity = {0.5, 0, 0};
+  const BodyId sliding = w->create_body(slider);
+  run(*w, 1.0);  // landed at 0.14 s
+  CHECK_FALSE(state(*w, dropped).asleep);
+  run(*w, 2.5);  // T = 3.5 s: ODE disables a body 2 s after it came to rest (sleeping_time)
+  CHECK(state(*w, dropped).asleep);
+  CHECK_FALSE(dBodyIsEnabled(w->body(dropped)));
+  CHECK(state(*w, dropped).position.z() == Approx(h).margin(1e-3));
+  w->clear_contact_events();
+  w->step(kDt);
+  for (const ContactEvent& e : w->contact_events()) CHECK(e.a != dropped);  // asleep on the ground: no contacts
+  const BodyState s = state(*w, sliding);
+  CHECK_FALSE(s.asleep);
+  CHECK(s.linear_velocity.x() == Approx(0.5).epsilon(1e-6));
+  // Another crumb falling on it wakes it (ODE's island walk), and both come to rest again.
+  const BodyId hit = w->create_body(ready_box_desc(Vector3d::Constant(h), 0.02, {0.004, 0, 3 * h + 0.05}));
+  bool woke = false;
+  for (int i = 0; i < 240; ++i) {
+    w->step(kDt);
+    w->clear_contact_events();
+    woke |= !state(*w, dropped).asleep;
+  }
+  CHECK(woke);
+  CHECK(state(*w, hit).position.z() == Approx(3 * h).margin(1e-3));
+}
+
+TEST_CASE("ode a heap of centimetre debris falls asleep within a couple of seconds", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<BodyId> ids;
+  for (int i = 0; i < 30; ++i) {  // 1-5 cm pieces dropped from up to 25 cm onto each other
+    const double size = 0.01 * std::pow(5.0, u(rng));
+    ids.push_back(w->create_body(debris_desc(rng, size, {0.15 * u(rng), 0.15 * u(rng), 0.05 + 0.2 * u(rng)})));
+  }
+  auto count_asleep = [&] {
+    int n = 0;
+    for (BodyId id : ids) n += state(*w, id).asleep;
+    return n;
+  };
+  run(*w, 1.0);
+  CHECK(count_asleep() == 0);  // still settling
+  run(*w, 3.0);
+  CHECK(count_asleep() == int(ids.size()));
+  for (BodyId id : ids) CHECK(state(*w, id).position.z() > 0);
+}
+
+TEST_CASE("ode small debris passes through small debris and rests on everything else", "[ode]") {
+  auto w = OdeWorld::make_default();
+  w->add_ground_plane();
+  const double h = 0.02;
+  auto crumb = [&](const Vector3d& at, bool small) {
+    RigidBodyDesc d = ready_box_desc(Vector3d::Constant(h), 0.05, at);
+    d.small_debris = small;
+    return w->create_body(d);
+  };
+  const BodyId lower = crumb({0, 0, h}, true), upper = crumb({0.005, 0, 3 * h + 0.05}, true);
+  const BodyId base = crumb({1, 0, h}, false), on_base = crumb({1.005, 0, 3 * h + 0.05}, true);
+  REQUIRE(w->add_static_box({0.1, 0.1, 0.1}, {2, 0, 0.1}));
+  const BodyId on_static = crumb({2, 0.03, 0.2 + h + 0.05}, true);
+  run(*w, 2.0);
+  CHECK(state(*w, upper).position.z() == Approx(h).margin(1e-3));  // went through `lower` to the ground
+  CHECK(state(*w, lower).position.z() == Approx(h).margin(1e-3));
+  CHECK(state(*w, on_base).position.z() == Approx(3 * h).margin(1e-3));  // rests on the normal box
+  CHECK(state(*w, base).position.z() == Approx(h).margin(1e-3));
+  CHECK(state(*w, on_static).position.z() == Approx(0.2 + h).margin(1e-3));
+}
+
+TEST_CASE("ode a sleeping box hit from above is supported by the ground as an awake one is", "[ode]") {
+  // The same drop on a box resting on the ground, asleep or kept awake: the sleeping one's ground
+  // contacts must be there in the step that wakes it, so both take the same impulses.
+  auto drop_on = [](bool sleeping) {
+    auto w = sleeping ? OdeWorld::make_default() : never_sleeping_world();
+    w->add_ground_plane();
+    const BodyId base = w->create_body(ready_box_desc(Vector3d::Constant(0.05), 0.2, {0, 0, 0.05}));
+    run(*w, 3.0);
+    REQUIRE(state(*w, base).asleep == sleeping);
+    RigidBodyDesc d = ready_box_desc(Vector3d::Constant(0.05), 2, {0.01, 0, 0.16});
+    d.linear_velocity = {0, 0, -3};
+    const BodyId top = w->create_body(d);
+    double from_ground = 0, lowest = INFINITY;
+    bool hit = false;  // from the step the falling box first touches the base
+    for (int i = 0; i < 24; ++i) {
+      w->step(kDt);
+      for (const ContactEvent& e : w->contact_events()) hit |= e.a == top || e.b == top;
+      for (const ContactEvent& e : w->contact_events())
+        if (hit && e.a == base && !e.b.valid()) from_ground += e.impulse.z();
+      w->clear_contact_events();
+      lowest = std::min(lowest, state(*w, base).position.z());
+    }
+    return std::pair{from_ground, lowest};
+  };
+  const auto [awake_impulse, awake_lowest] = drop_on(false);
+  const auto [asleep_impulse, asleep_lowest] = drop_on(true);
+  CHECK(awake_impulse > 2 * 3);  // the ground stopped the falling box through the base
+  CHECK(asleep_impulse == Approx(awake_impulse).epsilon(1e-4));  // (7.73 against 8.15 without the ground contacts)
+  CHECK(asleep_lowest == Approx(awake_lowest).margin(1e-6));
+  CHECK(asleep_lowest > 0.05 - 2e-3);  // (37.9 mm without them)
 }

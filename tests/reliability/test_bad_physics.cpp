@@ -104,6 +104,13 @@ bool all_finite(const fracture::StepReport& r) {
   return true;
 }
 
+// Results in the update() that ends the impact (these cases read that step's report).
+fracture::FractureSystemSettings immediate() {
+  fracture::FractureSystemSettings s;
+  s.insert_delay_steps = 0;
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("An absurd material is refused by prepare_body, fracture_body and FractureSystem::add_body, naming the field",
@@ -221,7 +228,7 @@ TEST_CASE("An impact with a NaN or Inf impulse, point, normal or velocity is ref
 TEST_CASE("FractureSystem reports NaN/Inf contact events and zero-mass partners from the engine and stays usable",
           "[reliability][world]") {
   ScriptedWorld world;
-  fracture::FractureSystem system(world);
+  fracture::FractureSystem system(world, immediate());
   auto id = system.add_body(glass_block());
   REQUIRE(id.ok());
   const Vec3 centre = world.body_state(id.value())->position;
@@ -271,7 +278,7 @@ TEST_CASE("FractureSystem reports NaN/Inf contact events and zero-mass partners 
 
 TEST_CASE("An impact against a kinematic (infinitely heavy, moving) partner is evaluated without NaN", "[reliability][world]") {
   ScriptedWorld world;
-  fracture::FractureSystem system(world);
+  fracture::FractureSystem system(world, immediate());
   auto id = system.add_body(glass_block());
   REQUIRE(id.ok());
   // The partner: tracked by the World, infinite mass (kinematic), moving at 5 m/s.

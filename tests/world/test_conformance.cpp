@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <set>
 
 #include "drop.hpp"
@@ -12,6 +13,19 @@
 #include "fracture/mesh/tetrahedralize.hpp"
 
 namespace {
+
+// FRACTURE_WORKER_THREADS (CTest runs the suite with 0 as well): FractureSystem's worker threads,
+// -1 (one per hardware thread, the default) when unset.
+int worker_threads() {
+  const char* v = std::getenv("FRACTURE_WORKER_THREADS");
+  return v && *v ? std::atoi(v) : -1;
+}
+
+fracture::FractureSystemSettings system_settings() {
+  fracture::FractureSystemSettings s;
+  s.worker_threads = worker_threads();
+  return s;
+}
 
 // A 0.3 m glass spot of about 3000 tets: quick to mesh and prepare, breaks from 2 m.
 drop::DropConfig glass_drop(const std::string& engine, double height, std::uint64_t seed = 1) {
@@ -26,6 +40,7 @@ drop::DropConfig glass_drop(const std::string& engine, double height, std::uint6
   c.tets = 3000;
   c.max_pieces = 48;
   c.seconds = 1.5;
+  c.threads = worker_threads();
   return c;
 }
 
@@ -80,11 +95,12 @@ TEST_CASE("Conformance: mass and momentum across the swap and no energy from the
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.error.empty());
     INFO("seed " << seed << ": " << r.pieces << " pieces, mass error " << r.mass_rel_error << ", momentum error " << r.momentum_rel_error
-                 << ", max energy ratio " << r.max_energy_ratio);
+                 << ", max energy ratio " << r.max_energy_ratio << ", swap energy excess " << r.max_swap_energy_excess);
     REQUIRE(r.fractured);
     CHECK(r.mass_rel_error < 1e-6);
     CHECK(r.momentum_rel_error < 1e-6);
     CHECK(r.max_energy_ratio <= 1.01);
+    CHECK(r.max_swap_energy_excess <= 1e-6);  // float engine state (Bullet's btScalar) rounds at 1e-7
   }
 }
 
@@ -124,6 +140,39 @@ TEST_CASE("Conformance: the same drop and seed give the same pieces - another se
   CHECK(a.hash == b.hash);
   CHECK(a.pieces == b.pieces);
   CHECK(a.hash != other.hash);
+}
+
+TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 worker threads", "[conformance][threads]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  // Few, large pieces that break again: the later events depend on the world after the first swap.
+  auto drop_with = [&](std::uint64_t seed, int threads) {
+    drop::DropConfig c = glass_drop(engine, 6.0, seed);
+    c.threads = threads;
+    c.seconds = 2.5;
+    c.max_pieces = 8;
+    c.tune = [](fracture::FractureSystemSettings& s) {
+      s.max_depth = 3;
+      s.min_breakable_size = 0.05;
+    };
+    drop::DropResult r = drop::run_drop(c);
+    REQUIRE(r.error.empty());
+    REQUIRE(r.fractured);
+    CHECK(r.insert_latency_steps == fracture::FractureSystemSettings{}.insert_delay_steps);
+    return r;
+  };
+  std::uint64_t seed = 1;
+  drop::DropResult synchronous = drop_with(seed, 0);
+  while (synchronous.events < 2 && seed < 6) synchronous = drop_with(++seed, 0);
+  INFO("seed " << seed << ": " << synchronous.events << " events, " << synchronous.pieces << " pieces, hash " << synchronous.hash);
+  REQUIRE(synchronous.events >= 2);
+  for (int threads : {1, 2, 4}) {
+    const drop::DropResult r = drop_with(seed, threads);
+    INFO(threads << " threads: " << r.events << " events, " << r.pieces << " pieces, hash " << r.hash);
+    CHECK(r.hash == synchronous.hash);
+    CHECK(r.events == synchronous.events);
+    CHECK(r.pieces == synchronous.pieces);
+  }
 }
 
 TEST_CASE("Conformance: a large piece breaks again when it hits hard", "[conformance]") {
@@ -171,7 +220,8 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     };
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.fractured);
-    CHECK(r.pieces <= 10);
+    CHECK(r.pieces > 10);   // pieces keep coming ...
+    CHECK(r.bodies <= 10);  // ... the oldest make room
     CHECK(mentions(r, "debris"));
   }
   SECTION("recursion depth") {
@@ -226,7 +276,7 @@ TEST_CASE("Conformance: two breakable bodies hitting each other both break", "[c
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
   auto scene = drop::make_scene(engine, 0.5, 0.0);
-  fracture::FractureSystem system(scene->world());
+  fracture::FractureSystem system(scene->world(), system_settings());
   // 240 Hz: at 16 m/s closing speed a 60 Hz step moves them a body length through each other,
   // and not every engine has continuous collision detection for convex hulls.
   const auto a = system.add_body(glass_body({-0.2, 0, 1.5}, {8, 0, 0}));
@@ -246,7 +296,7 @@ TEST_CASE("Conformance: a body prepared on the worker thread is unbreakable unti
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
   auto scene = drop::make_scene(engine, 0.5, 0.0);
-  fracture::FractureSystemSettings settings;
+  fracture::FractureSystemSettings settings = system_settings();
   settings.prepare_on_worker = true;
   fracture::FractureSystem system(scene->world(), settings);
   fracture::BreakableDesc body = glass_body({0, 0, 2}, {0, 0, 0});
@@ -286,6 +336,7 @@ class ReplayWorld final : public fracture::World {
   }
   fracture::ContactEvents contact_events() const override { return {events.data(), events.size()}; }
   void clear_contact_events() override { events.clear(); }
+  double collision_margin() const override { return engine_.collision_margin(); }
   Eigen::Vector3d gravity() const override { return {0, 0, -9.81}; }
   double step_size() const override { return 1.0 / 60; }
 
@@ -304,7 +355,7 @@ TEST_CASE("Conformance: the same recorded impact gives the same pieces in every 
   for (const std::string& engine : drop::available_engines()) {
     auto scene = drop::make_scene(engine, 0.5, 0.0);
     ReplayWorld replay(scene->world());
-    fracture::FractureSystem system(replay);
+    fracture::FractureSystem system(replay, system_settings());
     const auto id = system.add_body(glass_body({0, 0, 1}, {0, 0, 0}));
     REQUIRE(id.ok());
     const fracture::PreparedBody<double>& body = *system.prepared_body(id.value());
@@ -326,7 +377,11 @@ TEST_CASE("Conformance: the same recorded impact gives the same pieces in every 
     e.normal = Eigen::Vector3d::UnitZ();
     e.impulse = Eigen::Vector3d(0, 0, s.mass * std::sqrt(2 * 9.81 * 3.0));
     replay.events = {e};
-    system.update();  // the impact is evaluated at the first step without a hit
+    // The impact is decided at the first step without a hit; its pieces enter insert_delay_steps later.
+    for (int k = 0; k <= system.settings().insert_delay_steps; ++k) {
+      system.update();
+      replay.events.clear();
+    }
     const fracture::StepReport& report = system.update();
     REQUIRE(report.events.size() == 1);
     char hash[32];

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "check_hull.hpp"
+
 static_assert(sizeof(btScalar) == FRACTURE_BULLET_SCALAR_BYTES,
               "Bullet's btScalar does not match the Bullet build this adapter links (BT_USE_DOUBLE_PRECISION)");
 
@@ -22,6 +24,39 @@ constexpr std::uint32_t kNone = ~std::uint32_t(0);
 btVector3 to_bt(const Eigen::Vector3d& v) { return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())}; }
 Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// The furthest point of a hull's collision surface from the origin (m).
+double outer_radius(const std::vector<Eigen::Vector3d>& vertices, double margin) {
+  double r = 0;
+  for (const Eigen::Vector3d& v : vertices) r = std::max(r, v.norm());
+  return r + margin;
+}
+
+// A body's angular sleeping threshold: the settings' one, or the one at which its rim (radius r)
+// moves at the linear threshold when that is higher (see BodySettings).
+double angular_sleeping_threshold(const BodySettings& s, double r) {
+  return r > 0 ? std::max(s.angular_sleeping_threshold, s.linear_sleeping_threshold / r) : s.angular_sleeping_threshold;
+}
+
+// Why create_body must refuse `d`, nullptr when it is usable.
+const char* desc_error(const RigidBodyDesc& d) {
+  if (d.parts.empty() && d.hulls.empty()) return "no parts and no hulls";
+  for (const auto& part : d.parts) {
+    if (part.empty()) return "an empty part";
+    for (const Eigen::Vector3d& p : part)
+      if (!finite(p)) return "a point is not finite";
+  }
+  for (const ConvexHull& hull : d.hulls)
+    if (const char* why = adapter_detail::hull_error(hull)) return why;
+  if (!(d.mass > 0) || !std::isfinite(d.mass)) return "mass must be positive and finite";
+  if (!finite(d.principal_inertia) || !(d.principal_inertia.minCoeff() > 0))
+    return "principal inertia must be positive and finite";
+  if (!finite(d.position) || !finite(d.linear_velocity) || !finite(d.angular_velocity) ||
+      !d.orientation.coeffs().allFinite() || !(d.orientation.norm() > 0) || !std::isfinite(d.friction) ||
+      !std::isfinite(d.restitution))
+    return "pose, velocities, friction and restitution must be finite";
+  return nullptr;
+}
 
 // btDynamicsWorld keeps its post-tick callback protected and has no getter; a pointer to the
 // member taken through a derived class reads it (the standard, well-defined idiom).
@@ -84,7 +119,6 @@ struct BulletWorld::Impl {
   double configured_dt = 1.0 / 60;
 
   std::unordered_map<std::uint64_t, Group> groups;
-  std::vector<BodyId> young;  // bodies created since the last substep with a sibling group
   std::vector<BlockedPair> blocked;
 
   Impl(btDiscreteDynamicsWorld& w, std::unique_ptr<OwnedWorld> o) : owned(std::move(o)), world(w) {
@@ -131,7 +165,6 @@ struct BulletWorld::Impl {
     release_separated_siblings();
     ++substep;
     ++ticks;
-    young.clear();
   }
 
   BodyId fail(std::string message) {
@@ -176,7 +209,7 @@ struct BulletWorld::Impl {
   }
 
   BodyId add_owned(std::vector<std::unique_ptr<btCollisionShape>> shapes, const btTransform& pose, btScalar mass,
-                   const btVector3& inertia, double friction, double restitution) {
+                   const btVector3& inertia, double friction, double restitution, bool small_debris = false) {
     auto motion = std::make_unique<btDefaultMotionState>(pose);
     btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shapes.back().get(), inertia);
     info.m_friction = btScalar(friction);
@@ -184,7 +217,11 @@ struct BulletWorld::Impl {
     info.m_linearSleepingThreshold = btScalar(settings.linear_sleeping_threshold);
     info.m_angularSleepingThreshold = btScalar(settings.angular_sleeping_threshold);
     auto body = std::make_unique<btRigidBody>(info);  // sets the mass properties via setMassProps
-    world.addRigidBody(body.get());
+    if (small_debris)  // never paired with other small debris (see the header comment)
+      world.addRigidBody(body.get(), btBroadphaseProxy::DebrisFilter,
+                         btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::DebrisFilter);
+    else
+      world.addRigidBody(body.get());
     const BodyId id = track(body.get());
     Slot& s = slots[id.index];
     s.shapes = std::move(shapes);
@@ -193,25 +230,94 @@ struct BulletWorld::Impl {
     return id;
   }
 
+  // A dynamic body of a checked description: its shapes, mass properties, pose, velocities, CCD
+  // and sibling group (see the header comment).
+  BodyId create(const RigidBodyDesc& desc) {
+    std::vector<std::unique_ptr<btCollisionShape>> shapes;
+    shapes.reserve(desc.parts.size() + desc.hulls.size() + 1);
+    double inner_radius = 0;  // of a single hull about the centre of mass (m), for CCD
+    double radius = 0;        // of the collision surface about the centre of mass (m), for sleeping
+    for (const auto& part : desc.parts) {
+      const ShrunkHull hull = shrink_hull(part, settings.hull);
+      inner_radius = hull.origin_inner_radius;
+      radius = std::max(radius, outer_radius(hull.vertices, hull.margin));
+      shapes.push_back(make_hull_shape(hull));
+    }
+    for (const ConvexHull& hull : desc.hulls) {
+      inner_radius = hull.inner_radius;
+      radius = std::max(radius, outer_radius(hull.vertices, hull.margin));
+      shapes.push_back(make_hull_shape(hull));
+    }
+    const bool single = shapes.size() == 1;
+    if (!single) {
+      auto compound = std::make_unique<btCompoundShape>(true, int(shapes.size()));
+      for (const auto& child : shapes) compound->addChildShape(btTransform::getIdentity(), child.get());
+      shapes.push_back(std::move(compound));
+    }
+    const Eigen::Quaterniond q = desc.orientation.normalized();
+    const btTransform pose(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+                           to_bt(desc.position));
+    const BodyId id = add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia),
+                                desc.friction, desc.restitution, desc.small_debris);
+    btRigidBody* body = slots[id.index].body;
+    body->setLinearVelocity(to_bt(desc.linear_velocity));
+    body->setAngularVelocity(to_bt(desc.angular_velocity));
+    body->setSleepingThresholds(btScalar(settings.linear_sleeping_threshold),
+                                btScalar(angular_sleeping_threshold(settings, radius)));
+    if (settings.ccd && single && inner_radius > 0) {
+      body->setCcdMotionThreshold(btScalar(inner_radius));
+      body->setCcdSweptSphereRadius(btScalar(0.9 * inner_radius));
+    }
+    if (desc.sibling_group != 0) add_to_group(id, desc.sibling_group);
+    return id;
+  }
+
+  // Room for `count` more bodies in the adapter's and the world's arrays, so that a batch
+  // regrows none of them (each grows geometrically: repeated small batches do not reallocate).
+  void reserve(std::size_t count) {
+    grow(slots, slots.size() + count);
+    if (double(slot_of.size() + count) > slot_of.max_load_factor() * double(slot_of.bucket_count()))
+      slot_of.reserve(2 * (slot_of.size() + count));
+    grow(world.getCollisionObjectArray(), std::size_t(world.getNumCollisionObjects()) + count);
+    grow(world.getNonStaticRigidBodies(), std::size_t(world.getNonStaticRigidBodies().size()) + count);
+  }
+  template <class Array>
+  static void grow(Array& a, std::size_t size) {
+    const std::size_t capacity = std::size_t(a.capacity());
+    if (capacity < size) a.reserve(decltype(a.capacity())(std::max(size, 2 * capacity)));
+  }
+
   // Blocks the new body from the overlapping bodies of its group created in the same
-  // inter-substep window (see the header comment).
+  // inter-substep window (see the header comment). While the group has not been stepped all its
+  // live bodies are of that window, and their broadphase AABBs are still their shapes' own (the
+  // substep enlarges them by the contact threshold t): one broadphase query of the new body's
+  // AABB grown by 2t finds those whose AABBs, grown by t, overlap its own grown by t.
   void add_to_group(BodyId id, std::uint64_t g) {
     Slot& s = slots[id.index];
     s.group = g;
     Group& group = groups[g];
     if (group.live++ == 0) group.birth_tick = ticks;
     if (group.birth_tick != ticks) return;  // the group has been stepped: no blocking
-    world.updateSingleAabb(s.body);         // Bullet's broadphase AABB, with the contact threshold
-    const btBroadphaseProxy* p = s.body->getBroadphaseHandle();
-    for (BodyId other : young) {
-      const Slot* o = find(other);
-      if (!o || o->group != g) continue;
-      const btBroadphaseProxy* q = o->body->getBroadphaseHandle();
-      if (!TestAabbAgainstAabb2(p->m_aabbMin, p->m_aabbMax, q->m_aabbMin, q->m_aabbMax)) continue;
-      s.body->setIgnoreCollisionCheck(o->body, true);
-      blocked.push_back({other, id});
-    }
-    young.push_back(id);
+    struct Siblings : btBroadphaseAabbCallback {
+      Impl& impl;
+      BodyId id;
+      std::uint64_t g;
+      btVector3 lo, hi;
+      Siblings(Impl& i, BodyId b, std::uint64_t group) : impl(i), id(b), g(group) {}
+      bool process(const btBroadphaseProxy* q) override {
+        const std::uint32_t index = impl.slot_index(static_cast<const btCollisionObject*>(q->m_clientObject));
+        if (index == kNone || index == id.index || impl.slots[index].group != g) return true;
+        if (!TestAabbAgainstAabb2(lo, hi, q->m_aabbMin, q->m_aabbMax)) return true;  // the tree's boxes are fatter
+        impl.slots[id.index].body->setIgnoreCollisionCheck(impl.slots[index].body, true);
+        impl.blocked.push_back({impl.id_of(index), id});
+        return true;
+      }
+    } siblings(*this, id, g);
+    s.body->getCollisionShape()->getAabb(s.body->getWorldTransform(), siblings.lo, siblings.hi);
+    const btScalar t2 = 2 * gContactBreakingThreshold;
+    siblings.lo -= btVector3(t2, t2, t2);
+    siblings.hi += btVector3(t2, t2, t2);
+    world.getBroadphase()->aabbTest(siblings.lo, siblings.hi, siblings);
   }
 
   void unblock(const BlockedPair& pair) {
@@ -302,6 +408,13 @@ std::unique_ptr<BulletWorld> BulletWorld::make_default(const Eigen::Vector3d& gr
   // 0.7 mm deep on a plane, 1 mm on a box (tests/bullet, "sliding").
   owned->configuration.setPlaneConvexMultipointIterations(3, 3);
   owned->configuration.setConvexConvexMultipointIterations(3, 3);
+  // With one friction direction (along the slip) nothing resists slipping across it: 30 isolated
+  // 1 cm debris hulls on the ground at 60 Hz tumbled in place (rim speed > 5 cm/s) in 43 % of
+  // their steps and 8 were asleep after 5 s; with two, 0 % and all 30 (2 cm ones on a box: 35 %
+  // and 14, against 20 % and 22). A settled pile of 200 pieces steps as fast (15.3 ms against
+  // 15.6-16.6 ms). The cost: stacks of three 20 cm hull boxes on a static box rock a little more
+  // and sleep later (median 5.9 s against 2.6 s; 3 of 10 not within 15 s).
+  owned->world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   owned->world.setGravity(to_bt(gravity));
   btDiscreteDynamicsWorld& world = owned->world;
   std::unique_ptr<BulletWorld> out(new BulletWorld(world));
@@ -370,47 +483,17 @@ const std::string& BulletWorld::last_error() const { return impl_->error; }
 BodyId BulletWorld::create_body(const RigidBodyDesc& desc) {
   Impl& s = *impl_;
   if (!s.hooked) return s.fail(s.error);
-  if (desc.parts.empty()) return s.fail("create_body: no parts");
-  for (const auto& part : desc.parts) {
-    if (part.empty()) return s.fail("create_body: an empty part");
-    for (const Eigen::Vector3d& p : part)
-      if (!finite(p)) return s.fail("create_body: a point is not finite");
-  }
-  if (!(desc.mass > 0) || !std::isfinite(desc.mass)) return s.fail("create_body: mass must be positive and finite");
-  if (!finite(desc.principal_inertia) || !(desc.principal_inertia.minCoeff() > 0))
-    return s.fail("create_body: principal inertia must be positive and finite");
-  if (!finite(desc.position) || !finite(desc.linear_velocity) || !finite(desc.angular_velocity) ||
-      !desc.orientation.coeffs().allFinite() || !(desc.orientation.norm() > 0) || !std::isfinite(desc.friction) ||
-      !std::isfinite(desc.restitution))
-    return s.fail("create_body: pose, velocities, friction and restitution must be finite");
-
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  double inner_radius = 0;  // of a single hull about the centre of mass (m), for CCD
-  for (const auto& part : desc.parts) {
-    const ShrunkHull hull = shrink_hull(part, s.settings.hull);
-    inner_radius = hull.origin_inner_radius;
-    shapes.push_back(make_hull_shape(hull));
-  }
-  if (shapes.size() > 1) {
-    auto compound = std::make_unique<btCompoundShape>(true, int(shapes.size()));
-    for (const auto& child : shapes) compound->addChildShape(btTransform::getIdentity(), child.get());
-    shapes.push_back(std::move(compound));
-  }
-  const Eigen::Quaterniond q = desc.orientation.normalized();
-  const btTransform pose(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-                         to_bt(desc.position));
-  const BodyId id = s.add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia),
-                                desc.friction, desc.restitution);
-  btRigidBody* body = s.slots[id.index].body;
-  body->setLinearVelocity(to_bt(desc.linear_velocity));
-  body->setAngularVelocity(to_bt(desc.angular_velocity));
-  if (s.settings.ccd && desc.parts.size() == 1 && inner_radius > 0) {
-    body->setCcdMotionThreshold(btScalar(inner_radius));
-    body->setCcdSweptSphereRadius(btScalar(0.9 * inner_radius));
-  }
-  if (desc.sibling_group != 0) s.add_to_group(id, desc.sibling_group);
-  return id;
+  if (const char* why = desc_error(desc)) return s.fail(std::string("create_body: ") + why);
+  return s.create(desc);
 }
+
+void BulletWorld::create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) {
+  destroy_body(remove);
+  impl_->reserve(count);
+  for (std::size_t i = 0; i < count; ++i) out[i] = create_body(descs[i]);
+}
+
+double BulletWorld::collision_margin() const { return impl_->settings.hull.margin; }
 
 void BulletWorld::destroy_body(BodyId id) {
   Impl& s = *impl_;
@@ -445,6 +528,7 @@ std::optional<BodyState> BulletWorld::body_state(BodyId id) const {
   out.angular_velocity = to_eigen(b.getAngularVelocity());
   if (!b.isStaticOrKinematicObject() && b.getInvMass() > 0) out.mass = 1.0 / double(b.getInvMass());
   out.principal_inertia = to_eigen(b.getLocalInertia());
+  out.asleep = !b.isActive();
   return out;
 }
 

@@ -108,13 +108,19 @@ ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& 
   return out;
 }
 
-std::unique_ptr<btConvexHullShape> make_hull_shape(const ShrunkHull& hull) {
+namespace {
+std::unique_ptr<btConvexHullShape> hull_shape(const std::vector<Vector3d>& vertices, double margin) {
   auto shape = std::make_unique<btConvexHullShape>();
-  shape->setMargin(btScalar(hull.margin));  // before the points: the cached local AABB includes it
-  for (const Vector3d& p : hull.vertices) shape->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
+  shape->setMargin(btScalar(margin));  // before the points: the cached local AABB includes it
+  for (const Vector3d& p : vertices) shape->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
   shape->recalcLocalAabb();
   return shape;
 }
+}  // namespace
+
+std::unique_ptr<btConvexHullShape> make_hull_shape(const ShrunkHull& hull) { return hull_shape(hull.vertices, hull.margin); }
+
+std::unique_ptr<btConvexHullShape> make_hull_shape(const ConvexHull& hull) { return hull_shape(hull.vertices, hull.margin); }
 
 double hull_volume(const std::vector<Vector3d>& points) {
   if (points.size() < 4) return 0;

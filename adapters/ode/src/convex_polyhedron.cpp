@@ -2,6 +2,8 @@
 
 #include <LinearMath/btConvexHullComputer.h>
 
+#include "check_hull.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,6 +14,27 @@ namespace {
 // A face whose Newell vector (twice its area) is below this times the hull's extent squared has
 // no usable normal.
 constexpr double kSliverArea = 1e-12;
+
+// Fills edges from polygons: every directed face edge, sorted by its undirected key; each key
+// must appear exactly twice (else false).
+bool fill_edges(ConvexPolyhedron& p) {
+  std::vector<std::array<unsigned, 3>> half;  // min vertex, max vertex, face
+  half.reserve(p.polygons.size());
+  for (unsigned f = 0, faces = p.face_count(); f < faces; ++f)
+    for (unsigned k = 0, n = p.face_size(f); k < n; ++k) {
+      const unsigned a = p.face_vertex(f, k), b = p.face_vertex(f, (k + 1) % n);
+      half.push_back({std::min(a, b), std::max(a, b), f});
+    }
+  std::sort(half.begin(), half.end());
+  p.edges.clear();
+  p.edges.reserve(half.size() / 2);
+  for (std::size_t i = 0; i < half.size(); i += 2) {
+    if (i + 1 >= half.size() || half[i][0] != half[i + 1][0] || half[i][1] != half[i + 1][1]) return false;
+    if (i + 2 < half.size() && half[i + 2][0] == half[i][0] && half[i + 2][1] == half[i][1]) return false;
+    p.edges.push_back({half[i][0], half[i][1], half[i][2], half[i + 1][2]});
+  }
+  return true;
+}
 
 // Fills planes (Newell normals, outward; d = the furthest vertex so every vertex is inside
 // every plane) and edges from points and polygons. False when a face is degenerate, the origin is
@@ -41,21 +64,7 @@ bool finish(ConvexPolyhedron& p, double extent) {
     for (int c = 0; c < 3; ++c) p.planes[4 * f + c] = normal[c];
     p.planes[4 * f + 3] = d;
   }
-  // Edges: every directed face edge, sorted by its undirected key; each key must appear twice.
-  std::vector<std::array<unsigned, 3>> half;  // min vertex, max vertex, face
-  for (unsigned f = 0; f < faces; ++f)
-    for (unsigned k = 0, n = p.face_size(f); k < n; ++k) {
-      const unsigned a = p.face_vertex(f, k), b = p.face_vertex(f, (k + 1) % n);
-      half.push_back({std::min(a, b), std::max(a, b), f});
-    }
-  std::sort(half.begin(), half.end());
-  p.edges.clear();
-  for (std::size_t i = 0; i < half.size(); i += 2) {
-    if (i + 1 >= half.size() || half[i][0] != half[i + 1][0] || half[i][1] != half[i + 1][1]) return false;
-    if (i + 2 < half.size() && half[i + 2][0] == half[i][0] && half[i + 2][1] == half[i][1]) return false;
-    p.edges.push_back({half[i][0], half[i][1], half[i][2], half[i + 1][2]});
-  }
-  return true;
+  return fill_edges(p);
 }
 
 ConvexPolyhedron make_unit_box() {
@@ -183,6 +192,45 @@ std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector
     source = std::move(kept);
   }
   return std::nullopt;
+}
+
+const char* make_convex_polyhedron(const ConvexHull& hull, ConvexPolyhedron& p, Eigen::Vector3d& centre) {
+  if (const char* why = adapter_detail::hull_error(hull)) return why;
+  centre.setZero();
+  for (const Eigen::Vector3d& v : hull.vertices) centre += v;
+  centre /= double(hull.num_vertices());
+  double extent = 0;
+  p.points.resize(3 * hull.vertices.size());
+  for (std::size_t i = 0; i < hull.vertices.size(); ++i) {
+    const Eigen::Vector3d x = hull.vertices[i] - centre;
+    extent = std::max(extent, x.norm());
+    for (int c = 0; c < 3; ++c) p.points[3 * i + c] = x[c];
+  }
+  const unsigned faces = unsigned(hull.num_faces());
+  p.planes.resize(4 * std::size_t(faces));
+  p.face_start.resize(faces);
+  p.polygons.resize(hull.face_vertices.size() + faces);
+  for (unsigned f = 0, at = 0; f < faces; ++f) {
+    const int begin = hull.face_offsets[f], end = hull.face_offsets[f + 1];
+    const Eigen::Vector3d n = hull.planes[f].head<3>();
+    const double d = hull.planes[f].w() - n.dot(centre);
+    if (!(d > 1e-9 * extent)) return "a hull's vertex mean is not strictly inside every face plane";
+    Eigen::Vector3d newell = Eigen::Vector3d::Zero();  // twice the face's area along its normal
+    for (int k = begin; k < end; ++k) {
+      const int next = k + 1 < end ? k + 1 : begin;
+      newell += hull.vertices[std::size_t(hull.face_vertices[std::size_t(k)])].cross(
+          hull.vertices[std::size_t(hull.face_vertices[std::size_t(next)])]);
+    }
+    if (!(newell.dot(n) > kSliverArea * extent * extent))
+      return "a hull face is wound clockwise seen from outside its plane, or has no area";
+    for (int c = 0; c < 3; ++c) p.planes[4 * f + c] = n[c];
+    p.planes[4 * f + 3] = d;
+    p.face_start[f] = at;
+    p.polygons[at++] = unsigned(end - begin);
+    for (int k = begin; k < end; ++k) p.polygons[at++] = unsigned(hull.face_vertices[std::size_t(k)]);
+  }
+  if (!fill_edges(p)) return "a hull edge is not shared by exactly two faces";
+  return nullptr;
 }
 
 void make_box(const Eigen::Vector3d& half_extents, ConvexPolyhedron& box) {

@@ -1,8 +1,9 @@
 #pragma once
 // A convex polyhedron in the layout dCreateConvex reads, plus the edge list the contact
 // generator (convex_contact.hpp) needs. Built from a point cloud (Bullet's btConvexHullComputer
-// gives the topology) or from a box.
+// gives the topology), from a ready hull (fracture/world/convex_hull.hpp, copied), or from a box.
 
+#include <fracture/world/convex_hull.hpp>
 #include <ode/ode.h>
 
 #include <Eigen/Core>
@@ -44,6 +45,14 @@ struct ConvexPolyhedron {
 /// or degenerate hull.
 std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre,
                                                  unsigned max_vertices);
+
+/// The polyhedron of a ready hull as given (no hull computation): its vertices, planes and faces,
+/// re-centred on the mean of its vertices (`centre` receives that mean in the hull's frame, the
+/// geom's offset; each plane's offset moves by -n·centre), the edges from the faces. Returns
+/// nullptr, or why the hull is unusable: hull_error (adapters/common/check_hull.hpp), a face
+/// wound clockwise seen from outside its plane or without area, an edge not shared by exactly two
+/// faces, or the mean not strictly inside every plane. The hull's margin is ignored.
+const char* make_convex_polyhedron(const ConvexHull& hull, ConvexPolyhedron& out, Eigen::Vector3d& centre);
 
 /// Overwrites `box` with a box of the given half extents (m) centred on its origin; reuses the
 /// arrays' storage, so repeated calls do not allocate.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <mutex>
 
+#include "check_hull.hpp"
 #include "convex_contact.hpp"
 #include "convex_polyhedron.hpp"
 
@@ -72,6 +73,21 @@ detail::Placement placement_of(dGeomID g) {
   return p;
 }
 
+// ODE's auto-disable with the settings' thresholds (the angular one raised to the linear one at
+// the rim of a body of radius r, see BodySettings), instantaneous (one sample), time alone.
+void set_sleeping(dBodyID body, const OdeWorld::BodySettings& s, double r) {
+  const bool sleeps = s.sleeping_time >= 0 && std::isfinite(s.sleeping_time);
+  dBodySetAutoDisableFlag(body, sleeps);
+  if (!sleeps) return;
+  dBodySetAutoDisableLinearThreshold(body, s.linear_sleeping_threshold);
+  const double rim = r > 0 ? s.linear_sleeping_threshold / r : 0;
+  dBodySetAutoDisableAngularThreshold(body, std::max(s.angular_sleeping_threshold, rim));
+  dBodySetAutoDisableTime(body, s.sleeping_time);
+  dBodySetAutoDisableSteps(body, 1);
+  if (dBodyGetAutoDisableAverageSamplesCount(body) != 1) dBodySetAutoDisableAverageSamplesCount(body, 1);
+  dBodyEnable(body);  // starts the countdowns from these settings (dBodyCreate started them from the world's)
+}
+
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
 }
@@ -130,23 +146,50 @@ OdeWorld::~OdeWorld() {
 
 // --- bodies ------------------------------------------------------------------------------------
 
+BodyId OdeWorld::fail(const char* why) {
+  error_ = std::string("create_body: ") + why;
+  return {};
+}
+
+// The polyhedra of a description's parts and ready hulls, with their offsets; nullptr or why not.
+const char* OdeWorld::make_parts(const RigidBodyDesc& desc, std::vector<Part>& parts) {
+  parts.reserve(desc.parts.size() + desc.hulls.size());
+  auto add_cloud = [&](const std::vector<Eigen::Vector3d>& cloud) -> const char* {
+    Part part;
+    auto hull = detail::make_convex_hull(cloud, part.offset, kMaxHullVertices);
+    if (!hull) return "a part has fewer than 4 points, a non-finite point or a flat hull";
+    part.shape = std::make_unique<detail::ConvexPolyhedron>(std::move(*hull));
+    parts.push_back(std::move(part));
+    return nullptr;
+  };
+  for (const auto& cloud : desc.parts)
+    if (const char* why = add_cloud(cloud)) return why;
+  for (const ConvexHull& hull : desc.hulls) {
+    if (hull.margin != 0) {  // shrunk for an engine with margins: its polytope's vertices as a part
+      const char* why = adapter_detail::hull_error(hull);
+      if (!why) why = add_cloud(hull.vertices);
+      if (why) return why;
+      continue;
+    }
+    Part part;
+    part.shape = std::make_unique<detail::ConvexPolyhedron>();
+    if (const char* why = detail::make_convex_polyhedron(hull, *part.shape, part.offset)) return why;
+    parts.push_back(std::move(part));
+  }
+  return nullptr;
+}
+
 BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
   const auto& I = desc.principal_inertia;
-  if (desc.parts.empty() || !(std::isfinite(desc.mass) && desc.mass > 0) || !I.allFinite() || !(I.minCoeff() > 0))
-    return {};
+  if (desc.parts.empty() && desc.hulls.empty()) return fail("no parts and no hulls");
+  if (!(std::isfinite(desc.mass) && desc.mass > 0) || !I.allFinite() || !(I.minCoeff() > 0))
+    return fail("mass and principal inertia must be positive and finite");
   if (!desc.position.allFinite() || !desc.linear_velocity.allFinite() || !desc.angular_velocity.allFinite() ||
-      !desc.orientation.coeffs().allFinite() || !(desc.orientation.norm() > 0) ||
-      !valid_material(desc.friction, desc.restitution))
-    return {};
+      !desc.orientation.coeffs().allFinite() || !(desc.orientation.norm() > 0))
+    return fail("pose and velocities must be finite");
+  if (!valid_material(desc.friction, desc.restitution)) return fail("friction must be >= 0, restitution in [0, 1]");
   std::vector<Part> parts;
-  std::vector<Eigen::Vector3d> centres;
-  for (const auto& cloud : desc.parts) {
-    Eigen::Vector3d centre;
-    auto hull = detail::make_convex_hull(cloud, centre, kMaxHullVertices);
-    if (!hull) return {};
-    parts.push_back({nullptr, std::make_unique<detail::ConvexPolyhedron>(std::move(*hull))});
-    centres.push_back(centre);
-  }
+  if (const char* why = make_parts(desc, parts)) return fail(why);
 
   dBodyID body = dBodyCreate(world_);
   dMass m;
@@ -158,13 +201,18 @@ BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
   dBodySetQuaternion(body, dq);
   dBodySetLinearVel(body, desc.linear_velocity.x(), desc.linear_velocity.y(), desc.linear_velocity.z());
   dBodySetAngularVel(body, desc.angular_velocity.x(), desc.angular_velocity.y(), desc.angular_velocity.z());
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    const detail::ConvexPolyhedron& s = *parts[k].shape;
-    parts[k].geom = dCreateConvex(space_, s.planes.data(), s.face_count(), s.points.data(), s.vertex_count(),
-                                  s.polygons.data());
-    dGeomSetBody(parts[k].geom, body);
-    dGeomSetOffsetPosition(parts[k].geom, centres[k].x(), centres[k].y(), centres[k].z());
-    shape_by_geom_[parts[k].geom] = &s;
+  double radius = 0;  // of the body's geometry about its centre of mass (m)
+  for (const Part& part : parts)
+    for (unsigned v = 0; v < part.shape->vertex_count(); ++v)
+      radius = std::max(radius, (part.offset + part.shape->vertex(v)).norm());
+  set_sleeping(body, settings_, radius);
+  for (Part& part : parts) {
+    const detail::ConvexPolyhedron& s = *part.shape;
+    part.geom = dCreateConvex(space_, s.planes.data(), s.face_count(), s.points.data(), s.vertex_count(),
+                              s.polygons.data());
+    dGeomSetBody(part.geom, body);
+    dGeomSetOffsetPosition(part.geom, part.offset.x(), part.offset.y(), part.offset.z());
+    shape_by_geom_[part.geom] = &s;
   }
 
   const std::uint32_t index = allocate_slot();
@@ -175,8 +223,18 @@ BodyId OdeWorld::create_body(const RigidBodyDesc& desc) {
   slot.material = {desc.friction, desc.restitution};
   slot.sibling_group = desc.sibling_group;
   slot.created_step = step_count_;
+  slot.small_debris = desc.small_debris;
   slot_by_body_[body] = index;
   return {index, slot.generation};
+}
+
+void OdeWorld::create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) {
+  destroy_body(remove);
+  const std::size_t bodies = slot_by_body_.size() + count;
+  if (slots_.capacity() < bodies) slots_.reserve(std::max(bodies, 2 * slots_.capacity()));
+  if (double(bodies) > slot_by_body_.max_load_factor() * double(slot_by_body_.bucket_count()))
+    slot_by_body_.reserve(2 * bodies);
+  for (std::size_t i = 0; i < count; ++i) out[i] = create_body(descs[i]);
 }
 
 // A free slot (its generation already moved on when it was freed), or a new one.
@@ -199,6 +257,7 @@ BodyId OdeWorld::adopt(dBodyID body, double friction, double restitution) {
   slot.owned = false;
   slot.material = {friction, restitution};
   slot.sibling_group = 0;
+  slot.small_debris = false;
   slot.created_step = step_count_;
   slot_by_body_[body] = index;
   return {index, slot.generation};
@@ -267,6 +326,7 @@ std::optional<BodyState> OdeWorld::body_state(BodyId id) const {
     s.mass = m.mass;
     s.principal_inertia = {m.I[0], m.I[5], m.I[10]};  // dMatrix3 is 3x4
   }
+  s.asleep = !dBodyIsEnabled(slot->body);
   return s;
 }
 
@@ -314,8 +374,7 @@ OdeWorld::Material OdeWorld::material_of(dGeomID geom) const {
 
 // --- contacts ----------------------------------------------------------------------------------
 
-bool OdeWorld::sibling_blocked(dBodyID b1, dBodyID b2) {
-  const int i1 = slot_index(b1), i2 = slot_index(b2);
+bool OdeWorld::sibling_blocked(int i1, int i2) {
   if (i1 < 0 || i2 < 0) return false;
   const Slot &s1 = slots_[std::size_t(i1)], &s2 = slots_[std::size_t(i2)];
   if (s1.sibling_group == 0 || s1.sibling_group != s2.sibling_group) return false;
@@ -358,8 +417,9 @@ int OdeWorld::collide(dGeomID o1, dGeomID o2) {
   dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
   if (b1 == b2) return 0;  // two static geoms, or one body
   if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return 0;
-  if (sibling_blocked(b1, b2)) return 0;
   int i1 = slot_index(b1), i2 = slot_index(b2);
+  if (i1 >= 0 && i2 >= 0 && slots_[std::size_t(i1)].small_debris && slots_[std::size_t(i2)].small_debris) return 0;
+  if (sibling_blocked(i1, i2)) return 0;
   // Body 1 of the joint is the one reported as a: tracked if either is, and never null (so ODE
   // does not reverse the joint and f1 is the force on a).
   if ((i1 < 0 && i2 >= 0) || !b1) {

@@ -14,25 +14,32 @@
 
 namespace fracture {
 
-/// One piece of a fracture event as it entered the world.
+/// One piece of a fracture event as it entered the world (or, as dust, did not).
 struct PieceBody {
-  BodyId id;               ///< its body in the World
+  BodyId id;               ///< its body in the World; invalid for dust
   bool breakable = false;  ///< it can break again (prepared lazily, when first hit hard enough)
+  bool dust = false;       ///< below DebrisSettings::dust_size and not simulated (DustPolicy::Remove)
+  double mass = 0;         ///< (kg)
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   ///< at insertion, world (m/s)
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< at insertion, world (rad/s)
   /// Maps the parent's rest frame (the frame of FractureEvent::result's meshes) to the piece's
   /// body frame (centre of mass at the origin, principal axes): render its surface with
   /// body_from_rest, then the body's world pose.
   Eigen::Isometry3d body_from_rest = Eigen::Isometry3d::Identity();
 };
 
-/// Wall-clock time of one fracture event by phase (ms).
+/// Wall-clock time of one fracture event by phase (ms). prepare .. shapes ran on a worker
+/// (break_body); world and wait on the simulation thread, inside update().
 struct FractureTimings {
   double prepare = 0;   ///< lazy preparation of a piece hit for the first time (0 if it was ready)
   double load = 0;      ///< contact load (make_impact_load)
   double solve = 0;     ///< quasi-static solve and strain energy
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
-  double world = 0;     ///< collision parts, removing the body and creating the pieces
-  double parts = 0;     ///< of which convex_parts (the rest is the engine's: hulls, shapes, bodies)
-  double total = 0;
+  double shapes = 0;    ///< collision hulls of the pieces (piece_shape)
+  double pipeline = 0;  ///< all of the worker's part
+  double world = 0;     ///< simulation thread: removing the body and creating the pieces' bodies, over every step it took
+  double wait = 0;      ///< simulation thread: update() blocked on the worker at the insertion step (0 when it was ready)
+  double total = 0;     ///< pipeline + world
 };
 
 /// A body that broke.
@@ -53,6 +60,9 @@ struct FractureEvent {
   std::uint64_t hash = 0;            ///< hash_pieces of the result: same inputs, same seed, same hash
   std::uint64_t seed = 0;            ///< the seed the event used
   int collision_parts = 0;           ///< convex hulls of all the pieces (a concave piece gets several)
+  int latency_steps = 0;             ///< update()s from the impact's decision to its last piece's insertion
+  int dust_pieces = 0;               ///< pieces not simulated (DebrisSettings)
+  double dust_mass = 0;              ///< (kg) their mass
   FractureTimings ms;
   std::shared_ptr<const FractureResult<double>> result;  ///< the pieces' meshes and surfaces (parent's rest frame), velocities, mass
 };
@@ -72,6 +82,12 @@ struct StepReport {
   std::vector<FractureEvent> events;
   std::vector<UnbrokenImpact> unbroken;
   std::vector<BodyId> prepared;       ///< bodies whose preparation finished this step (now breakable)
+  int in_flight = 0;        ///< impacts decided whose pieces are not all in the world yet (after this update)
+  int deferred_pieces = 0;  ///< pieces left for a later step by the insertion budget (after this update)
+  double wait_ms = 0;       ///< of `ms`, blocked waiting for workers' results
+  double insert_ms = 0;     ///< of `ms`, creating pieces' bodies and removing their parents
+  int removed_debris = 0;   ///< pieces the debris policy removed (asleep, too old, or to make room under max_debris)
+  double removed_debris_mass = 0;  ///< (kg)
   std::vector<std::string> budgets;   ///< every budget that was reached, with what it stopped
   std::vector<std::string> errors;    ///< failures (bad input found late); the body involved stays unbreakable
   std::vector<std::string> warnings;  ///< a registered body that was prepared and breaks, but less accurately (PreparedBody::warnings,

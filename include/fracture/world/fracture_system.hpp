@@ -1,47 +1,54 @@
 #pragma once
 // FractureSystem: breakable bodies in an engine's world (SPEC §0, §8). It runs between engine
 // steps: after each step it reads the contact impulses the World reports, decides which are
-// impacts, runs load -> solve -> energy cap -> fracture on the bodies that were hit, and swaps
-// each broken body for its pieces. It only sequences the core's stages; it talks to the engine
-// only through World.
+// impacts, hands each impact's pipeline (break_body: load -> solve -> energy cap -> fracture ->
+// pieces -> collision shapes) to its workers, and a fixed number of steps later swaps the body
+// for its pieces. It only sequences the core's stages; it talks to the engine only through World.
 //
-// Threading: construct, add bodies and call update() on the thread that steps the engine. With
-// prepare_on_worker, meshing and factorizing run on one background thread that never touches the
-// World; a body stays an unbreakable rigid body until its preparation is done, so the moment it
-// becomes breakable depends on the machine (call wait_until_prepared() for repeatable runs).
+// Threading: construct, add bodies and call update() on the thread that steps the engine; only
+// that thread touches the World. The pipelines and body preparations run on an Executor (the
+// engine's job system, or a ThreadPool of the system's own; none: inside update()). update()
+// blocks only when a result is due at its step and not ready. The scene does not depend on the
+// threads: an impact decided at update() k always enters the world at update() k +
+// insert_delay_steps, from a result that is a pure function of the impact (unless
+// max_insert_ms_per_step is set, which trades that for a bounded step time).
+//
+// Latency: during the delay the parent keeps moving as the rigid body it is. Its pieces start
+// from its pose and rigid motion at the insertion step plus each piece's tau velocity change
+// (SPEC §7), so momentum is exact and the energy added is E_S - E_F, as without a delay.
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "fracture/break_body.hpp"
 #include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
-#include "fracture/energy/cap_strain_energy.hpp"
-#include "fracture/energy/strain_energy.hpp"
+#include "fracture/executor.hpp"
 #include "fracture/fem/impact_load.hpp"
 #include "fracture/fem/mass_properties.hpp"
 #include "fracture/fem/material.hpp"
 #include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
 #include "fracture/mesh/check_surface.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/mesh/tri_mesh.hpp"
-#include "fracture/pieces/convex_parts.hpp"
-#include "fracture/pieces/principal_frame.hpp"
+#include "fracture/pieces/piece_shape.hpp"
 #include "fracture/result.hpp"
+#include "fracture/world/debris.hpp"
 #include "fracture/world/detail/rest_frame.hpp"
-#include "fracture/world/detail/worker_thread.hpp"
 #include "fracture/world/fracture_report.hpp"
 #include "fracture/world/world.hpp"
 
@@ -50,8 +57,8 @@ namespace fracture {
 /// Turns a closed surface into a tet mesh of about `target_tets` tets (for bodies registered by
 /// their surface). fracture/mesh/tetrahedralize.hpp's tetrahedralize() is the usual one (needs
 /// the fracture::openvdb component): [](const TriMesh<double>& s, int n) { TetrahedralizeSettings
-/// t; t.target_tets = n; t.measure = false; return tetrahedralize(s, t); }. Runs on the worker
-/// thread when prepare_on_worker is set, so it must be re-entrant.
+/// t; t.target_tets = n; t.measure = false; return tetrahedralize(s, t); }. Runs on a worker
+/// when prepare_on_worker is set, so it must be re-entrant.
 using Mesher = std::function<Result<TetMesh<double>>(const TriMesh<double>& surface, int target_tets)>;
 
 /// A breakable body to add. Give `mesh` (a tet mesh) or `surface` (a closed surface, meshed by
@@ -91,38 +98,51 @@ struct FractureSystemSettings {
   ImpactLoadSettings load;
   /// Linear by default: contacts are taken into the body's rest frame, so no rigid rotation
   /// reaches the solve. No equilibrium residual: nothing here reads it (a force pass per impact).
-  SolveSettings solve = [] {
-    SolveSettings s;
-    s.compute_residual = false;
-    return s;
-  }();
+  SolveSettings solve = BreakSettings{}.solve;
   PrepareSettings prepare; ///< solver backend of the factorization
+  PieceShapeSettings shapes;  ///< pieces' collision hulls (the margin is the World's collision_margin())
+  // --- threads and latency ---
+  /// Threads of the system's own pool when `executor` is null: -1, one per hardware thread; 0, none
+  /// (every pipeline runs inside the update() that decides its impact).
+  int worker_threads = -1;
+  Executor* executor = nullptr;  ///< the engine's job system (not owned, must outlive the system); overrides worker_threads
+  /// Pieces enter the world this many update()s after their impact was decided (0: in the same
+  /// update). The work must fit in it: at 60 Hz, 2 steps give the workers 33 ms.
+  int insert_delay_steps = 2;
   // --- budgets ---
-  int max_events_per_step = 4;    ///< fracture events per update (the strongest impacts first)
+  int max_events_per_step = 4;    ///< impacts decided per update (the strongest first)
   int max_pieces_per_event = 64;  ///< caps FractureSettings::max_points
-  int max_debris = 2000;          ///< live pieces created by the system
+  /// Live pieces created by the system: beyond it the oldest (and, among pieces of one age, the
+  /// smallest) are removed to make room for new ones.
+  int max_debris = 2000;
   int max_depth = 2;              ///< pieces of depth >= max_depth never break again (registered bodies: depth 0)
   double min_breakable_size = 0.1;  ///< (m) bounding-box diagonal: smaller pieces are plain rigid bodies
   long long tet_budget = 300000;    ///< prepared tets over the whole scene
   int max_tets_per_body = 20000;    ///< surface input: the most tets one body gets from the budget
   int min_tets_per_body = 1000;     ///< surface input: below this share the body stays unbreakable
-  ConvexPartsSettings parts;        ///< collision parts of bodies and pieces
+  /// Bodies created per update() at most (0: no limit); the rest wait for the next steps,
+  /// moving ballistically meanwhile. Deterministic.
+  int max_inserts_per_step = 0;
+  /// (ms) insertion stops for this update() once it has taken this long (0: no limit). Bounds the
+  /// simulation thread's cost per step, but which step a piece enters then depends on the machine.
+  double max_insert_ms_per_step = 0;
+  DebrisSettings debris;            ///< what enters the engine, and when debris leaves it
   // --- preparation ---
-  bool prepare_on_worker = false;  ///< mesh and factorize registered bodies on a background thread
+  /// Mesh and factorize registered bodies on the workers (add_body returns at once; the body is
+  /// an unbreakable rigid body until its preparation is done; wait_until_prepared() waits).
+  bool prepare_on_worker = false;
   Mesher mesher;                   ///< for bodies given by their surface
 };
 
 class FractureSystem {
  public:
-  FractureSystem(World& world, FractureSystemSettings settings = {}) : world_(world), settings_(std::move(settings)) {
-    if (settings_.prepare_on_worker) worker_ = std::make_unique<detail::WorkerThread>();
-  }
+  FractureSystem(World& world, FractureSystemSettings settings = {});
   FractureSystem(const FractureSystem&) = delete;
   FractureSystem& operator=(const FractureSystem&) = delete;
-  ~FractureSystem() { worker_.reset(); }  // joins before the jobs' owners go
+  ~FractureSystem() { pool_.reset(); }  // joins the own pool before the jobs' owners go
 
   /// Adds a breakable body: creates its rigid body in the World now and prepares it (now, or on
-  /// the worker). Errors: bad material or fracture settings, a surface without a mesher, the
+  /// the workers). Errors: bad material or fracture settings, a surface without a mesher, the
   /// mesher's and prepare_body's errors (synchronous preparation), a body the World refused.
   Result<BodyId> add_body(const BreakableDesc& desc);
 
@@ -130,9 +150,7 @@ class FractureSystem {
   const StepReport& update() noexcept;
 
   /// Blocks until every queued preparation has finished (they become breakable at the next update()).
-  void wait_until_prepared() {
-    if (worker_) worker_->wait_idle();
-  }
+  void wait_until_prepared();
   /// The material of a body the system did not create (for the contact load of impacts against it).
   void set_material(BodyId id, const Material& m) { materials_[id] = m; }
 
@@ -142,7 +160,7 @@ class FractureSystem {
     return it != bodies_.end() && it->second.prepared != nullptr;
   }
   int breakable_count() const { return static_cast<int>(bodies_.size()); }
-  int debris_count() const { return static_cast<int>(debris_.size()); }
+  int debris_count() const { return debris_.size(); }
   long long prepared_tets() const { return prepared_tets_; }
   /// The prepared body behind a breakable body (nullptr until prepared).
   const PreparedBody<double>* prepared_body(BodyId id) const {
@@ -151,16 +169,52 @@ class FractureSystem {
   }
   const FractureSystemSettings& settings() const { return settings_; }
   const StepReport& last_report() const { return report_; }
+  /// The executor the system runs its work on (nullptr: none, everything inside update()).
+  Executor* executor() const { return executor_; }
 
  private:
-  struct PrepareJob {
-    std::atomic<bool> done{false};
-    Result<PreparedBody<double>> result = Error{ErrorCode::InternalError, "not run"};
+  // A result computed on a worker; the simulation thread waits for it at most once.
+  template <class T>
+  struct Job {
+    std::optional<T> result;  // set once, by finish()
+    std::mutex mutex;
+    std::condition_variable ready;
+    bool done = false;
+    void finish(T&& r) {
+      std::lock_guard<std::mutex> lock(mutex);
+      result = std::move(r);
+      done = true;
+      ready.notify_all();
+    }
+    bool is_done() {
+      std::lock_guard<std::mutex> lock(mutex);
+      return done;
+    }
+    void wait() {
+      std::unique_lock<std::mutex> lock(mutex);
+      ready.wait(lock, [this] { return done; });
+    }
+  };
+  using PrepareJob = Job<Result<PreparedBody<double>>>;
+  // One impact's pipeline: a lazily prepared piece is prepared first.
+  struct BreakOutput {
+    std::shared_ptr<PreparedBody<double>> prepared;  // the piece's preparation, when it was lazy
+    Status preparation;                              // its failure: the piece stays unbreakable
+    double prepare_ms = 0;
+    Result<std::shared_ptr<BrokenBody>> broken = Error{ErrorCode::InternalError, "not run"};
+  };
+  using BreakJob = Job<BreakOutput>;
+  // break_body's temporaries, lent to one job at a time.
+  struct ScratchPool {
+    std::mutex mutex;
+    std::vector<std::unique_ptr<BreakScratch>> free;
+    std::unique_ptr<BreakScratch> take();
+    void give(std::unique_ptr<BreakScratch> s);
   };
   struct Breakable {
     std::shared_ptr<PreparedBody<double>> prepared;  // null until prepared
-    std::shared_ptr<PrepareJob> job;                 // a preparation on the worker
-    TetMesh<double> lazy_mesh;                       // a piece's mesh, prepared when first hit hard
+    std::shared_ptr<PrepareJob> job;                 // a preparation on the workers
+    std::shared_ptr<const TetMesh<double>> lazy_mesh;  // a piece's mesh, prepared when first hit hard
     Material material;
     FractureSettings fracture;
     detail::RestFrame frame;
@@ -168,6 +222,7 @@ class FractureSystem {
     double friction = 0.5, restitution = 0;  // passed on to the pieces
     std::uint64_t group = 0;                 // sibling group of a piece (0: a registered body)
     long long tets = 0;  // counted in prepared_tets_ once prepared
+    bool breaking = false;  // an impact on it is in flight: further impacts are ignored
   };
   // An impact: the contacts of the consecutive steps in which a body was hit harder than resting
   // contact (an engine may spread one collision over several steps).
@@ -186,33 +241,70 @@ class FractureSystem {
     bool hit_this_step = false;
     double speed_change = 0;
   };
+  // A piece waiting for its body (insertion budget), moving ballistically meanwhile.
+  struct WaitingPiece {
+    size_t index = 0;  // in the result and in the event's pieces
+    double size = 0;   // bounding-box diagonal (m)
+    bool breakable = false;
+    RigidBodyDesc desc;
+  };
+  // An impact decided, its pieces not all in the world yet.
+  struct InFlight {
+    BodyId body;
+    long long insert_step = 0;  // update() count at which its pieces enter
+    long long decided_step = 0;
+    std::shared_ptr<BreakJob> job;
+    FractureEvent event;        // what is known at the decision
+    RigidMotion<double> motion; // the rest-frame motion the pipeline started the pieces from
+    bool swapped = false;       // the parent left bodies_; `waiting` holds the pieces still to insert
+    bool parent_in_world = true;
+    bool finished = false;      // nothing left to do (reported, or dropped)
+    Breakable parent;           // moved out of bodies_ at the swap
+    std::shared_ptr<const BrokenBody> broken;
+    std::deque<WaitingPiece> waiting;
+  };
 
-  BodyId create_rigid(const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull_points, const MassProperties<double>& mass,
-                      const detail::RestFrame& frame, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
+  void create_pool();
+  BodyId create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
                       const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution, std::uint64_t group);
   int target_tets_for(double volume) const;
   template <class Work>
-  std::shared_ptr<PrepareJob> post_job(Work&& work);
+  std::shared_ptr<PrepareJob> post_preparation(Work&& work);
+  Status attach(Breakable& b, std::shared_ptr<PreparedBody<double>> prepared);
   Status attach(Breakable& b, Result<PreparedBody<double>>&& prepared);
+  void attach_finished_preparations();
+  void forget_removed_bodies();
   void collect_candidates(std::vector<Candidate>& out);
-  void process(Candidate& c);
+  bool decide(Candidate& c);
+  static BreakOutput run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared, const std::shared_ptr<const TetMesh<double>>& lazy,
+                                  const Material& material, const PrepareSettings& prepare, const BreakInput& input, const BreakSettings& settings,
+                                  ScratchPool& scratch, Executor* executor);
+  ImpactInput impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed, FractureEvent& event) const;
+  void settle(InFlight& f);
+  void start_swap(InFlight& f, BreakOutput& out);
+  bool insert_waiting(InFlight& f, std::chrono::steady_clock::time_point t0, int& inserted);
+  void advance_waiting(InFlight& f, double dt);
+  void make_room(int count);
+  void apply_debris_policy();
+  void remove_debris(BodyId id);
   std::optional<Material> material_of(BodyId id) const;
 
   World& world_;
   FractureSystemSettings settings_;
   std::map<BodyId, Breakable> bodies_;
   std::map<BodyId, Material> materials_;
-  std::set<BodyId> debris_;
+  detail::DebrisTable debris_;
   std::map<BodyId, Candidate> pending_;  // impacts still going on
+  std::deque<InFlight> in_flight_;       // in decision order
   long long prepared_tets_ = 0;
   double registered_volume_ = 0;  // (m^3) of all registered bodies, for the budget share
-  std::uint64_t events_ = 0, groups_ = 0;
-  int last_parts_ = 1;    // convex parts of the last body created
-  double parts_ms_ = 0;   // time in convex_parts since the last reset (ms)
+  long long steps_ = 0;           // update() calls
+  std::uint64_t decisions_ = 0, groups_ = 0;
   std::vector<std::string> pending_budgets_, pending_errors_, pending_warnings_;
-  FractureScratch<double> scratch_;  // fracture_body's temporaries, kept between events (update() runs on one thread)
+  std::shared_ptr<ScratchPool> scratch_ = std::make_shared<ScratchPool>();
   StepReport report_;
-  std::unique_ptr<detail::WorkerThread> worker_;  // last: joined first
+  Executor* executor_ = nullptr;     // settings_.executor or pool_.get()
+  std::unique_ptr<ThreadPool> pool_;  // last: joined first
 };
 
 // ------------------------------------------------------------------------------------------
@@ -222,7 +314,94 @@ class FractureSystem {
 namespace detail {
 // A per-event seed: the body's seed and the event number, spread by the generator.
 inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t event) { return Rng(seed ^ (0x9e3779b97f4a7c15ULL * (event + 1))).next(); }
+
+// Bounding-box diagonal of a mesh's nodes (m).
+inline double node_extent(const TetMesh<double>& mesh) {
+  return mesh.num_nodes() ? (mesh.nodes.colwise().maxCoeff() - mesh.nodes.colwise().minCoeff()).norm() : 0.0;
+}
+
+// The body frame of a rigid body from its mass properties, and its collision shape from a point
+// set (a registered body's surface, before its tets exist).
+inline PieceShape hull_shape(const std::vector<Eigen::Vector3d>& rest_points, const MassProperties<double>& mass,
+                             const CollisionHullSettings& settings) {
+  const RestFrame frame = RestFrame::from(mass);
+  PieceShape shape;
+  shape.center = frame.center;
+  shape.axes = frame.axes;
+  shape.moments = frame.moments;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(rest_points.size());
+  for (const Eigen::Vector3d& p : rest_points) points.push_back(shape.to_body(p));
+  Result<ConvexHull> hull = collision_hull(points, settings);
+  if (hull)
+    shape.hulls.push_back(std::move(hull.value()));
+  else
+    shape.clouds.push_back(std::move(points));
+  shape.parts = 1;
+  return shape;
+}
+
+// An 8-vertex box: the body-frame bounding box of a shape's hulls (the cheap shape of dust).
+inline ConvexHull bounding_box_hull(const PieceShape& shape) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  double margin = 0;
+  for (const ConvexHull& h : shape.hulls) {
+    margin = h.margin;
+    for (const Eigen::Vector3d& v : h.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  }
+  for (const auto& c : shape.clouds)
+    for (const Eigen::Vector3d& v : c) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  ConvexHull box;
+  box.margin = margin;
+  for (int k = 0; k < 8; ++k) box.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+  // Faces -x, +x, -y, +y, -z, +z, counter-clockwise seen from outside.
+  const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  box.face_offsets.push_back(0);
+  for (int f = 0; f < 6; ++f) {
+    for (int k = 0; k < 4; ++k) box.face_vertices.push_back(faces[f][k]);
+    box.face_offsets.push_back(static_cast<int>(box.face_vertices.size()));
+    const int axis = f / 2;
+    Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+    plane(axis) = f % 2 ? 1 : -1;
+    plane(3) = f % 2 ? hi(axis) : -lo(axis);
+    box.planes.push_back(plane);
+  }
+  box.inner_radius = std::min((-lo).minCoeff(), hi.minCoeff()) + margin;
+  return box;
+}
+
+// Advances a body description by dt (s) of free flight under gravity g: the ballistic motion of
+// a piece that waits for its body.
+inline void advance_ballistic(RigidBodyDesc& d, const Eigen::Vector3d& g, double dt) {
+  d.position += d.linear_velocity * dt + 0.5 * g * dt * dt;
+  d.linear_velocity += g * dt;
+  const double angle = d.angular_velocity.norm() * dt;
+  if (angle > 0) d.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, d.angular_velocity.normalized())) * d.orientation).normalized();
+}
 }  // namespace detail
+
+FRACTURE_INLINE FractureSystem::FractureSystem(World& world, FractureSystemSettings settings) : world_(world), settings_(std::move(settings)) {
+  settings_.shapes.hull.margin = world_.collision_margin();  // the engine's, whatever was set
+  if (settings_.executor) {
+    executor_ = settings_.executor;
+  } else if (settings_.worker_threads != 0) {
+    pool_ = std::make_unique<ThreadPool>(std::max(0, settings_.worker_threads));
+    executor_ = pool_.get();
+  }
+}
+
+FRACTURE_INLINE std::unique_ptr<BreakScratch> FractureSystem::ScratchPool::take() {
+  std::lock_guard<std::mutex> lock(mutex);
+  if (free.empty()) return std::make_unique<BreakScratch>();
+  std::unique_ptr<BreakScratch> s = std::move(free.back());
+  free.pop_back();
+  return s;
+}
+
+FRACTURE_INLINE void FractureSystem::ScratchPool::give(std::unique_ptr<BreakScratch> s) {
+  std::lock_guard<std::mutex> lock(mutex);
+  free.push_back(std::move(s));
+}
 
 FRACTURE_INLINE int FractureSystem::target_tets_for(double volume) const {
   const double share = registered_volume_ > 0 ? volume / registered_volume_ : 1.0;
@@ -230,31 +409,16 @@ FRACTURE_INLINE int FractureSystem::target_tets_for(double volume) const {
   return static_cast<int>(std::min<double>(settings_.max_tets_per_body, by_budget));
 }
 
-FRACTURE_INLINE BodyId FractureSystem::create_rigid(const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull_points,
-                                                    const MassProperties<double>& mass, const detail::RestFrame& frame,
-                                                    const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
-                                                    const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution,
-                                                    std::uint64_t group) {
+FRACTURE_INLINE BodyId FractureSystem::create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world,
+                                                    const Eigen::Vector3d& world_center, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                                                    double friction, double restitution, std::uint64_t group) {
   RigidBodyDesc d;
-  auto to_body = [&](const std::vector<Eigen::Vector3d>& rest_points) {
-    std::vector<Eigen::Vector3d> points;
-    points.reserve(rest_points.size());
-    for (const auto& X : rest_points) points.push_back(frame.to_body(X));
-    return points;
-  };
-  if (mesh) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const ConvexParts<double> parts = convex_parts(*mesh, settings_.parts);
-    parts_ms_ += detail::elapsed_ms(t0);
-    for (const auto& p : parts.points) d.parts.push_back(to_body(p));
-    last_parts_ = static_cast<int>(parts.points.size());
-  } else if (hull_points) {
-    d.parts.push_back(to_body(*hull_points));
-  }
-  d.mass = mass.mass;
-  d.principal_inertia = frame.moments;
+  d.hulls = shape.hulls;
+  d.parts = shape.clouds;
+  d.mass = mass;
+  d.principal_inertia = shape.moments;
   d.position = world_center;
-  d.orientation = Eigen::Quaterniond(rest_to_world * frame.axes).normalized();
+  d.orientation = Eigen::Quaterniond(rest_to_world * shape.axes).normalized();
   d.linear_velocity = v;
   d.angular_velocity = w;
   d.friction = friction;
@@ -286,13 +450,16 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
   b.friction = desc.friction;
   b.restitution = desc.restitution;
   const Eigen::Matrix3d rest_to_world = desc.orientation.toRotationMatrix();
-  auto create = [&](const TetMesh<double>* mesh, const std::vector<Eigen::Vector3d>* hull, const MassProperties<double>& mass) {
-    b.frame = detail::RestFrame::from(mass);
-    return create_rigid(mesh, hull, mass, b.frame, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity,
+  auto create = [&](const PieceShape& shape, const MassProperties<double>& mass) {
+    b.frame.center = shape.center;
+    b.frame.axes = shape.axes;
+    b.frame.moments = shape.moments;
+    return create_rigid(shape, mass.mass, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity,
                         desc.angular_velocity, desc.friction, desc.restitution, 0);
   };
   const PrepareSettings prepare = settings_.prepare;
   const Material material = desc.material;
+  const bool on_worker = settings_.prepare_on_worker && executor_;
 
   TetMesh<double> mesh;
   if (from_surface) {
@@ -302,19 +469,19 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
     if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::FlatSurface, "add_body: the surface encloses no volume"};
     registered_volume_ += mass.volume;
     const int target = desc.target_tets > 0 ? desc.target_tets : target_tets_for(mass.volume);
-    if (target < settings_.min_tets_per_body || worker_) {
+    if (target < settings_.min_tets_per_body || on_worker) {
       // The rigid body exists before its tets: the hull of the surface, the surface's exact mass.
       std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed->num_vertices()));
       for (int i = 0; i < closed->num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed->vertices.row(i).transpose();
-      const BodyId body = create(nullptr, &hull, mass);
-      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body"};
+      const BodyId body = create(detail::hull_shape(hull, mass, settings_.shapes.hull), mass);
+      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
       if (target < settings_.min_tets_per_body) {
         pending_budgets_.push_back("tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
                                    std::to_string(settings_.min_tets_per_body) + ")");
         return body;
       }
       const Mesher mesher = settings_.mesher;
-      b.job = post_job([surface = std::move(closed.value()), mesher, prepare, material, mass, target]() -> Result<PreparedBody<double>> {
+      b.job = post_preparation([surface = std::move(closed.value()), mesher, prepare, material, mass, target]() -> Result<PreparedBody<double>> {
         Result<TetMesh<double>> meshed = mesher(surface, target);
         if (!meshed) return meshed.error();
         // Agree with the rigid body: the same centre of mass and mass (the mesher's volume error
@@ -340,10 +507,10 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
 
   const MassProperties<double> mass = mass_properties(mesh, desc.material.density);
   if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::DegenerateElement, "add_body: the mesh has no volume"};
-  const BodyId body = create(&mesh, nullptr, mass);
-  if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body"};
-  if (worker_) {
-    b.job = post_job([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
+  const BodyId body = create(piece_shape(mesh, mass, principal_frame<double>(mass.inertia), settings_.shapes), mass);
+  if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
+  if (on_worker) {
+    b.job = post_preparation([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
   } else if (Status s = attach(b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
     if (s.error().code != ErrorCode::BudgetExceeded) {
       world_.destroy_body(body);
@@ -357,34 +524,66 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
 }
 
 template <class Work>
-std::shared_ptr<FractureSystem::PrepareJob> FractureSystem::post_job(Work&& work) {
+std::shared_ptr<FractureSystem::PrepareJob> FractureSystem::post_preparation(Work&& work) {
   auto job = std::make_shared<PrepareJob>();
-  worker_->post([job, work = std::forward<Work>(work)]() mutable {
-    job->result = work();
-    job->done = true;
+  executor_->submit([job, work = std::forward<Work>(work)]() mutable {
+    try {
+      job->finish(work());
+    } catch (const std::exception& e) {
+      job->finish(Error{ErrorCode::InternalError, std::string("preparation: ") + e.what()});
+    }
   });
   return job;
 }
 
+FRACTURE_INLINE void FractureSystem::wait_until_prepared() {
+  for (auto& entry : bodies_)
+    if (entry.second.job) entry.second.job->wait();
+}
+
 // Makes `b` breakable with its prepared body, within the scene's tet budget.
-FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&& prepared) {
-  if (!prepared) return Error{prepared.error().code, "preparation failed, the body stays unbreakable: " + prepared.error().message};
+FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, std::shared_ptr<PreparedBody<double>> prepared) {
   const long long tets = prepared->num_tets();
   if (prepared_tets_ + tets > settings_.tet_budget)
     return Error{ErrorCode::BudgetExceeded, "tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(tets) + " > " +
                                                 std::to_string(settings_.tet_budget) + " prepared tets; the body stays unbreakable"};
   prepared_tets_ += tets;
   b.tets = tets;
-  b.prepared = std::make_shared<PreparedBody<double>>(std::move(prepared.value()));
+  b.prepared = std::move(prepared);
   if (b.group == 0)  // a piece inherits its body's material: its body already warned
     for (const std::string& w : b.prepared->warnings) pending_warnings_.push_back(w);
   return {};
+}
+
+FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&& prepared) {
+  if (!prepared) return Error{prepared.error().code, "preparation failed, the body stays unbreakable: " + prepared.error().message};
+  return attach(b, std::make_shared<PreparedBody<double>>(std::move(prepared.value())));
 }
 
 // Where a failed preparation is reported.
 inline void report_preparation(const Status& s, std::vector<std::string>& budgets, std::vector<std::string>& errors) {
   if (s) return;
   (s.error().code == ErrorCode::BudgetExceeded ? budgets : errors).push_back(s.error().message);
+}
+
+FRACTURE_INLINE void FractureSystem::attach_finished_preparations() {
+  for (auto& [id, b] : bodies_)
+    if (b.job && b.job->is_done()) {
+      report_preparation(attach(b, std::move(*b.job->result)), report_.budgets, report_.errors);
+      b.job.reset();
+      if (b.prepared) report_.prepared.push_back(id);
+    }
+}
+
+// Bodies the user removed (breakable ones; debris is DebrisTable's).
+FRACTURE_INLINE void FractureSystem::forget_removed_bodies() {
+  for (auto it = bodies_.begin(); it != bodies_.end();)
+    if (!world_.body_state(it->first)) {
+      prepared_tets_ -= it->second.prepared ? it->second.tets : 0;
+      it = bodies_.erase(it);
+    } else {
+      ++it;
+    }
 }
 
 FRACTURE_INLINE std::optional<Material> FractureSystem::material_of(BodyId id) const {
@@ -446,7 +645,7 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
   for (auto& [id, h] : hits) {
     auto b = bodies_.find(id);
     const std::optional<BodyState> s = world_.body_state(id);
-    if (b == bodies_.end() || !s || !(s->mass > 0) || !std::isfinite(s->mass)) continue;
+    if (b == bodies_.end() || b->second.breaking || !s || !(s->mass > 0) || !std::isfinite(s->mass)) continue;
     if (h.impulse.norm() / s->mass < resting) continue;  // resting contact, not an impact
     auto [it, fresh] = pending_.try_emplace(id);
     Candidate& c = it->second;
@@ -514,41 +713,423 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
   });
 }
 
+// The impact in the body's rest frame: the strongest contacts (a weaker one joins its nearest
+// kept contact, total impulse kept), the velocities before it, and `removed`, this body's share
+// of the kinetic energy the collision removed (world frame).
+FRACTURE_INLINE ImpactInput FractureSystem::impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed,
+                                                         FractureEvent& event) const {
+  using Vec3 = Eigen::Vector3d;
+  std::vector<Contact>& k = c.contacts;
+  std::stable_sort(k.begin(), k.end(), [](const Contact& x, const Contact& y) { return x.impulse.norm() > y.impulse.norm(); });
+  const size_t keep = static_cast<size_t>(std::max(1, settings_.max_contacts));
+  for (size_t i = keep; i < k.size(); ++i) {
+    size_t nearest = 0;
+    for (size_t j = 1; j < keep; ++j)
+      if ((k[j].point - k[i].point).squaredNorm() < (k[nearest].point - k[i].point).squaredNorm()) nearest = j;
+    k[nearest].impulse += k[i].impulse;
+  }
+  if (k.size() > keep) k.resize(keep);
+
+  const Eigen::Matrix3d Rb = state.orientation.toRotationMatrix();
+  auto ke = [&](const Vec3& v, const Vec3& w) {
+    const Vec3 wb = Rb.transpose() * w;
+    return 0.5 * state.mass * v.squaredNorm() + 0.5 * wb.dot(state.principal_inertia.cwiseProduct(wb));
+  };
+  const double own_loss = ke(c.v0, c.w0) - ke(state.linear_velocity, state.angular_velocity);
+  double other_loss = 0;
+  if (c.other_inverse_mass > 0) {
+    const std::optional<BodyState> o = c.other.valid() ? world_.body_state(c.other) : std::nullopt;
+    const Vec3 v_now = o ? o->linear_velocity : Vec3(c.other_v0 - c.impulse * c.other_inverse_mass);
+    other_loss = 0.5 / c.other_inverse_mass * (c.other_v0.squaredNorm() - v_now.squaredNorm());
+  }
+  // The strain energy is shared by the two bodies as their compliances (1 - nu^2) / E (Hertz).
+  const std::optional<Material> other_material = material_of(c.other);
+  const double mine = (1 - b.material.poisson_ratio * b.material.poisson_ratio) / b.material.youngs_modulus;
+  const double theirs = other_material ? (1 - other_material->poisson_ratio * other_material->poisson_ratio) / other_material->youngs_modulus : 0;
+  removed = (own_loss + other_loss) * mine / (mine + theirs);
+
+  const Eigen::Matrix3d R = b.frame.rest_to_world(state);
+  ImpactInput in;
+  in.contacts = k;
+  if (c.weight > 0) event.impact_point = c.point_sum / c.weight;
+  in.body_velocity = R.transpose() * (c.v0 - c.other_v0);
+  in.body_angular_velocity = R.transpose() * c.w0;
+  in.other_mass = c.other_inverse_mass > 0 ? 1 / c.other_inverse_mass : std::numeric_limits<double>::infinity();
+  in.other_material = other_material;
+  return in;
+}
+
+// The work of one impact on a worker: a lazy piece's preparation, then break_body.
+FRACTURE_INLINE FractureSystem::BreakOutput FractureSystem::run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared,
+                                                                         const std::shared_ptr<const TetMesh<double>>& lazy,
+                                                                         const Material& material, const PrepareSettings& prepare,
+                                                                         const BreakInput& input, const BreakSettings& settings,
+                                                                         ScratchPool& scratch, Executor* executor) {
+  BreakOutput out;
+  try {
+    std::shared_ptr<PreparedBody<double>> body = prepared;
+    if (!body) {
+      const auto t0 = std::chrono::steady_clock::now();
+      TetMesh<double> mesh = *lazy;
+      mesh.update_topology();
+      Result<PreparedBody<double>> p = prepare_body(mesh, material, prepare);
+      out.prepare_ms = detail::elapsed_ms(t0);
+      if (!p) {
+        out.preparation = Error{p.error().code, "preparation failed, the body stays unbreakable: " + p.error().message};
+        return out;
+      }
+      body = out.prepared = std::make_shared<PreparedBody<double>>(std::move(p.value()));
+    }
+    std::unique_ptr<BreakScratch> temporaries = scratch.take();
+    Result<BrokenBody> broken = break_body(*body, input, settings, *temporaries, executor);
+    scratch.give(std::move(temporaries));
+    if (broken)
+      out.broken = std::make_shared<BrokenBody>(std::move(broken.value()));
+    else
+      out.broken = broken.error();
+  } catch (const std::exception& e) {
+    out.broken = Error{ErrorCode::InternalError, std::string("pipeline: ") + e.what()};
+  }
+  return out;
+}
+
+// Hands an impact's pipeline to the workers (or runs it now, without workers). False when the
+// body cannot be evaluated (still being prepared, unbreakable, over the tet budget).
+FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
+  Breakable& b = bodies_.find(c.body)->second;
+  if (!b.prepared) {
+    if (b.job) {
+      report_.unbroken.push_back({c.body, c.speed_change, 0, "still being prepared"});
+      return false;
+    }
+    if (!b.lazy_mesh) return false;  // its preparation failed before: unbreakable
+    if (prepared_tets_ + b.lazy_mesh->num_tets() > settings_.tet_budget) {
+      report_.budgets.push_back("tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(b.lazy_mesh->num_tets()) + " > " +
+                                std::to_string(settings_.tet_budget) + " prepared tets; a piece was not evaluated");
+      report_.unbroken.push_back({c.body, c.speed_change, 0, "tet budget"});
+      return false;
+    }
+  }
+  const std::optional<BodyState> state = world_.body_state(c.body);
+  if (!state) return false;
+
+  InFlight f;
+  f.body = c.body;
+  f.decided_step = steps_;
+  f.insert_step = steps_ + std::max(0, settings_.insert_delay_steps);
+  FractureEvent& event = f.event;
+  event.parent = c.body;
+  event.depth = b.depth;
+  event.impulse = c.impulse;
+  event.speed_change = c.speed_change;
+  BreakInput input;
+  input.impact = impact_input(c, b, *state, input.kinetic_energy_removed, event);
+  event.kinetic_energy_removed = input.kinetic_energy_removed;
+  const Eigen::Matrix3d R = b.frame.rest_to_world(*state);
+  input.motion.center = b.frame.center;
+  input.motion.linear_velocity = R.transpose() * state->linear_velocity;
+  input.motion.angular_velocity = R.transpose() * state->angular_velocity;
+  f.motion = input.motion;
+
+  BreakSettings bs;
+  bs.load = settings_.load;
+  bs.solve = settings_.solve;
+  bs.cap_energy = settings_.cap_energy;
+  bs.fracture = b.fracture;
+  event.seed = bs.fracture.seed = detail::mix_seed(b.fracture.seed, decisions_++);
+  bs.max_pieces = settings_.max_pieces_per_event;
+  if (bs.max_pieces < bs.fracture.max_points) report_.budgets.push_back("pieces per event: " + std::to_string(bs.max_pieces));
+  bs.shapes = settings_.shapes;
+
+  f.job = std::make_shared<BreakJob>();
+  auto run = [job = f.job, prepared = b.prepared, lazy = b.lazy_mesh, material = b.material, prepare = settings_.prepare,
+              input = std::move(input), bs, scratch = scratch_, executor = executor_] {
+    job->finish(run_pipeline(prepared, lazy, material, prepare, input, bs, *scratch, executor));
+  };
+  b.breaking = true;
+  in_flight_.push_back(std::move(f));
+  if (executor_)
+    executor_->submit(std::move(run));
+  else
+    run();
+  return true;
+}
+
+// At the insertion step: waits for the pipeline, then reports a body that held or starts the swap.
+FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
+  const auto tw = std::chrono::steady_clock::now();
+  f.job->wait();
+  f.event.ms.wait = detail::elapsed_ms(tw);
+  report_.wait_ms += f.event.ms.wait;
+  BreakOutput& out = *f.job->result;
+  f.finished = true;
+  auto found = bodies_.find(f.body);
+  if (found == bodies_.end() || !world_.body_state(f.body)) return;  // removed meanwhile
+  Breakable& b = found->second;
+  b.breaking = false;
+  if (!out.preparation) {
+    report_preparation(out.preparation, report_.budgets, report_.errors);
+    b.lazy_mesh.reset();
+    return;
+  }
+  if (!out.broken) {
+    report_.errors.push_back(out.broken.error().message);
+    return;
+  }
+  const BrokenBody& broken = *out.broken.value();
+  if (!broken.budget.empty()) report_.budgets.push_back(broken.budget);
+  if (!broken.broken) {
+    if (out.prepared) {  // keep the piece's preparation for its next impact
+      report_preparation(attach(b, out.prepared), report_.budgets, report_.errors);
+      b.lazy_mesh.reset();
+    }
+    report_.unbroken.push_back({f.body, f.event.speed_change, broken.strain_energy, broken.reason});
+    return;
+  }
+  f.finished = false;
+  start_swap(f, out);
+}
+
+// The parent leaves bodies_; each piece gets its world pose and velocity from the parent's
+// state now (its rigid motion since the impact) plus its tau velocity change (SPEC §7), and
+// waits for its body (the first ones are created in this same update()).
+FRACTURE_INLINE void FractureSystem::start_swap(InFlight& f, BreakOutput& out) {
+  using Vec3 = Eigen::Vector3d;
+  auto found = bodies_.find(f.body);
+  const BodyState state = *world_.body_state(f.body);
+  std::shared_ptr<BrokenBody> broken = out.broken.value();
+  const FractureResult<double>& r = broken->result;
+  FractureEvent& event = f.event;
+  event.strain_energy_uncapped = broken->strain_energy_uncapped;
+  event.strain_energy = broken->strain_energy;
+  event.contact_time = broken->contact_time;
+  event.fracture_energy = r.fracture_energy;
+  event.points = r.points;
+  event.points_budget_reached = r.points_budget_reached;
+  event.hash = broken->hash;
+  event.ms.prepare = out.prepare_ms;
+  event.ms.load = broken->ms.load;
+  event.ms.solve = broken->ms.solve;
+  event.ms.points = broken->ms.points;
+  event.ms.split = broken->ms.split;
+  event.ms.pieces = broken->ms.pieces;
+  event.ms.velocity = broken->ms.velocity;
+  event.ms.shapes = broken->ms.shapes;
+  event.ms.pipeline = out.prepare_ms + broken->ms.total;
+
+  f.parent = std::move(found->second);
+  bodies_.erase(found);
+  prepared_tets_ -= f.parent.tets;
+  f.swapped = true;
+  // A piece that breaks again gives its pieces its own group: they then also ignore the siblings
+  // of their parent that they overlap at creation, instead of being pushed out of them.
+  const std::uint64_t group = f.parent.group != 0 ? f.parent.group : ++groups_;
+  const Eigen::Matrix3d R = f.parent.frame.rest_to_world(state);
+  const DebrisSettings& policy = settings_.debris;
+  for (size_t i = 0; i < r.pieces.size(); ++i) {
+    PieceShape& shape = broken->shapes[i];
+    const Vec3 offset = R * (shape.center - f.parent.frame.center);
+    const Vec3 dv = r.linear_velocity[i] - (f.motion.linear_velocity + f.motion.angular_velocity.cross(shape.center - f.motion.center));
+    const Vec3 dw = r.angular_velocity[i] - f.motion.angular_velocity;
+    PieceBody pb;
+    pb.mass = r.mass[i].mass;
+    pb.linear_velocity = state.linear_velocity + state.angular_velocity.cross(offset) + R * dv;
+    pb.angular_velocity = state.angular_velocity + R * dw;
+    pb.body_from_rest.linear() = shape.axes.transpose();
+    pb.body_from_rest.translation() = -shape.axes.transpose() * shape.center;
+    const double size = detail::node_extent(r.pieces[i].mesh);
+    const bool dust = size < policy.dust_size;
+    if (dust && policy.dust == DustPolicy::Remove) {
+      pb.dust = true;
+      ++event.dust_pieces;
+      event.dust_mass += pb.mass;
+      event.pieces.push_back(pb);
+      continue;
+    }
+    WaitingPiece w;
+    w.index = i;
+    w.size = size;
+    w.breakable = f.parent.depth + 1 < settings_.max_depth && size >= settings_.min_breakable_size;
+    RigidBodyDesc& d = w.desc;
+    if (dust) {
+      d.hulls.push_back(detail::bounding_box_hull(shape));
+    } else {
+      d.hulls = std::move(shape.hulls);
+      d.parts = std::move(shape.clouds);
+    }
+    d.mass = pb.mass;
+    d.principal_inertia = shape.moments;
+    d.position = state.position + offset;
+    d.orientation = Eigen::Quaterniond(R * shape.axes).normalized();
+    d.linear_velocity = pb.linear_velocity;
+    d.angular_velocity = pb.angular_velocity;
+    d.friction = f.parent.friction;
+    d.restitution = f.parent.restitution;
+    d.sibling_group = group;
+    d.small_debris = policy.small_size > 0 && size < policy.small_size;
+    event.pieces.push_back(pb);
+    f.waiting.push_back(std::move(w));
+  }
+  f.broken = std::move(broken);
+  event.result = std::shared_ptr<const FractureResult<double>>(f.broken, &f.broken->result);
+}
+
+// Creates the bodies of f's waiting pieces while the step's insertion budget lasts (the parent
+// goes in the same call as the first of them). False when the budget ran out.
+FRACTURE_INLINE bool FractureSystem::insert_waiting(InFlight& f, std::chrono::steady_clock::time_point t0, int& inserted) {
+  const auto ts = std::chrono::steady_clock::now();
+  // With a time budget, bodies are created a few at a time so the clock is read between them.
+  constexpr size_t kTimedChunk = 8;
+  bool budget_left = true;
+  std::vector<RigidBodyDesc> descs;
+  std::vector<BodyId> ids;
+  while (!f.waiting.empty()) {
+    size_t n = f.waiting.size();
+    if (settings_.max_inserts_per_step > 0) n = std::min<size_t>(n, static_cast<size_t>(std::max(0, settings_.max_inserts_per_step - inserted)));
+    if (settings_.max_insert_ms_per_step > 0) {
+      if (detail::elapsed_ms(t0) >= settings_.max_insert_ms_per_step) n = 0;
+      n = std::min(n, kTimedChunk);
+    }
+    if (n == 0) {
+      budget_left = false;
+      break;
+    }
+    make_room(static_cast<int>(n));
+    descs.clear();
+    for (size_t k = 0; k < n; ++k) descs.push_back(std::move(f.waiting[k].desc));
+    ids.assign(n, BodyId{});
+    world_.create_bodies(descs.data(), n, f.parent_in_world ? f.body : BodyId{}, ids.data());
+    f.parent_in_world = false;
+    for (size_t k = 0; k < n; ++k) {
+      const WaitingPiece& w = f.waiting[k];
+      PieceBody& pb = f.event.pieces[w.index];
+      pb.linear_velocity = descs[k].linear_velocity;  // it may have waited, moving ballistically
+      pb.angular_velocity = descs[k].angular_velocity;
+      if (!ids[k].valid()) {
+        report_.errors.push_back("the World refused piece " + std::to_string(w.index) + " of a fracture event");
+        continue;
+      }
+      pb.id = ids[k];
+      pb.breakable = w.breakable;
+      debris_.add(ids[k], steps_, w.size);
+      f.event.collision_parts += static_cast<int>(descs[k].hulls.size() + descs[k].parts.size());
+      if (!w.breakable) continue;
+      Breakable child;
+      child.lazy_mesh = std::shared_ptr<const TetMesh<double>>(f.broken, &f.broken->result.pieces[w.index].mesh);
+      child.material = f.parent.material;
+      child.fracture = f.parent.fracture;
+      const PieceShape& shape = f.broken->shapes[w.index];
+      child.frame.center = shape.center;
+      child.frame.axes = shape.axes;
+      child.frame.moments = shape.moments;
+      child.depth = f.parent.depth + 1;
+      child.friction = f.parent.friction;
+      child.restitution = f.parent.restitution;
+      child.group = descs[k].sibling_group;
+      bodies_[ids[k]] = std::move(child);
+    }
+    inserted += static_cast<int>(n);
+    f.waiting.erase(f.waiting.begin(), f.waiting.begin() + static_cast<long>(n));
+  }
+  if (f.parent_in_world) {  // every piece is dust, or none could enter this step
+    world_.destroy_body(f.body);
+    f.parent_in_world = false;
+  }
+  debris_.erase(f.body);
+  const double ms = detail::elapsed_ms(ts);
+  f.event.ms.world += ms;
+  report_.insert_ms += ms;
+  return budget_left;
+}
+
+FRACTURE_INLINE void FractureSystem::advance_waiting(InFlight& f, double dt) {
+  const Eigen::Vector3d g = world_.gravity();
+  for (WaitingPiece& w : f.waiting) detail::advance_ballistic(w.desc, g, dt);
+}
+
+// Removes the oldest (then smallest) debris so that `count` more pieces fit under max_debris.
+FRACTURE_INLINE void FractureSystem::make_room(int count) {
+  const int excess = debris_.size() + count - settings_.max_debris;
+  if (excess <= 0) return;
+  auto in_flight = [&](BodyId id) {
+    auto b = bodies_.find(id);
+    return b != bodies_.end() && b->second.breaking;
+  };
+  const std::vector<BodyId> victims = debris_.oldest_smallest(excess, in_flight);
+  for (BodyId id : victims) remove_debris(id);
+  report_.budgets.push_back("debris: " + std::to_string(settings_.max_debris) + " live pieces; the " + std::to_string(victims.size()) +
+                            " oldest removed");
+}
+
+FRACTURE_INLINE void FractureSystem::remove_debris(BodyId id) {
+  if (const std::optional<BodyState> s = world_.body_state(id)) {
+    ++report_.removed_debris;
+    report_.removed_debris_mass += s->mass;
+  }
+  world_.destroy_body(id);
+  debris_.erase(id);
+  if (auto b = bodies_.find(id); b != bodies_.end()) {
+    prepared_tets_ -= b->second.prepared ? b->second.tets : 0;
+    bodies_.erase(b);
+  }
+}
+
+FRACTURE_INLINE void FractureSystem::apply_debris_policy() {
+  std::vector<BodyId> gone;
+  const std::vector<BodyId> expired = debris_.expire(world_, settings_.debris, steps_, world_.step_size(), gone);
+  for (BodyId id : expired) {
+    auto b = bodies_.find(id);
+    if (b == bodies_.end() || !b->second.breaking) remove_debris(id);
+  }
+}
+
 FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   report_ = StepReport{};
+  ++steps_;
   try {
-    // Preparations that finished on the worker.
-    for (auto& [id, b] : bodies_)
-      if (b.job && b.job->done) {
-        report_preparation(attach(b, std::move(b.job->result)), report_.budgets, report_.errors);
-        b.job.reset();
-        if (b.prepared) report_.prepared.push_back(id);
-      }
-    // Bodies the user removed, and debris that is gone.
-    for (auto it = bodies_.begin(); it != bodies_.end();)
-      if (!world_.body_state(it->first)) {
-        prepared_tets_ -= it->second.prepared ? it->second.tets : 0;
-        it = bodies_.erase(it);
-      } else {
-        ++it;
-      }
-    for (auto it = debris_.begin(); it != debris_.end();) it = world_.body_state(*it) ? std::next(it) : debris_.erase(it);
-
+    attach_finished_preparations();
+    forget_removed_bodies();
     std::vector<Candidate> candidates;
     collect_candidates(candidates);
     report_.impacts = static_cast<int>(candidates.size());
-    int events = 0;
+    int decided = 0;
     for (Candidate& c : candidates) {
-      if (events >= settings_.max_events_per_step) {
+      if (decided >= settings_.max_events_per_step) {
         report_.budgets.push_back("events per step: " + std::to_string(settings_.max_events_per_step) + " reached, " +
-                                  std::to_string(candidates.size() - static_cast<size_t>(events)) + " impacts skipped");
+                                  std::to_string(candidates.size() - static_cast<size_t>(decided)) + " impacts skipped");
         break;
       }
-      const size_t before = report_.events.size();
-      process(c);
-      if (report_.events.size() > before) ++events;
+      if (decide(c)) ++decided;
     }
+    // Impacts due now, then pieces still waiting, in decision order; one insertion budget.
+    const double dt = world_.step_size();
+    int inserted = 0;
+    bool budget_left = true;  // reported when an insertion budget deferred pieces
+    for (InFlight& f : in_flight_) {
+      if (f.swapped) {
+        advance_waiting(f, dt);
+      } else if (f.insert_step <= steps_) {
+        settle(f);
+        if (f.finished) continue;
+      } else {
+        continue;
+      }
+      budget_left = insert_waiting(f, t0, inserted) && budget_left;
+      if (f.waiting.empty()) {
+        f.finished = true;
+        f.event.latency_steps = static_cast<int>(steps_ - f.decided_step);
+        f.event.ms.total = f.event.ms.pipeline + f.event.ms.world;
+        report_.events.push_back(std::move(f.event));
+      }
+    }
+    in_flight_.erase(std::remove_if(in_flight_.begin(), in_flight_.end(), [](const InFlight& f) { return f.finished; }), in_flight_.end());
+    report_.in_flight = static_cast<int>(in_flight_.size());
+    for (const InFlight& f : in_flight_) report_.deferred_pieces += static_cast<int>(f.waiting.size());
+    if (!budget_left)
+      report_.budgets.push_back("insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
+                                (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")");
+    apply_debris_policy();
   } catch (const std::exception& e) {
     report_.errors.push_back(std::string("update: ") + e.what());
   } catch (...) {
@@ -563,209 +1144,6 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
   pending_warnings_.clear();
   report_.ms = detail::elapsed_ms(t0);
   return report_;
-}
-
-FRACTURE_INLINE void FractureSystem::process(Candidate& c) {
-  using Vec3 = Eigen::Vector3d;
-  auto found = bodies_.find(c.body);
-  Breakable& b = found->second;
-  FractureEvent event;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto tp = t0;
-  // No room for two more pieces: nothing to compute.
-  const int room = settings_.max_debris - static_cast<int>(debris_.size()) + (b.depth > 0 ? 1 : 0);
-  if (std::min(room, settings_.max_pieces_per_event) < 2) {
-    report_.unbroken.push_back({c.body, c.speed_change, 0, "debris budget reached"});
-    report_.budgets.push_back("debris: " + std::to_string(settings_.max_debris) + " live pieces; an impact was not evaluated");
-    return;
-  }
-  if (!b.prepared) {
-    if (b.job) {
-      report_.unbroken.push_back({c.body, c.speed_change, 0, "still being prepared"});
-      return;
-    }
-    if (b.lazy_mesh.num_tets() == 0) return;  // its preparation failed before: unbreakable
-    // A piece hit hard for the first time: prepare it now (it is small).
-    b.lazy_mesh.update_topology();
-    const Status s = attach(b, prepare_body(b.lazy_mesh, b.material, settings_.prepare));
-    b.lazy_mesh = TetMesh<double>();
-    report_preparation(s, report_.budgets, report_.errors);
-    if (!s) return;
-    event.ms.prepare = detail::lap_ms(tp);
-  }
-  const PreparedBody<double>& body = *b.prepared;
-  const std::optional<BodyState> state = world_.body_state(c.body);
-  if (!state) return;
-
-  // Keep the strongest contacts; a weaker one joins its nearest kept contact (total impulse kept).
-  std::vector<Contact>& k = c.contacts;
-  std::stable_sort(k.begin(), k.end(), [](const Contact& x, const Contact& y) { return x.impulse.norm() > y.impulse.norm(); });
-  const size_t keep = static_cast<size_t>(std::max(1, settings_.max_contacts));
-  for (size_t i = keep; i < k.size(); ++i) {
-    size_t nearest = 0;
-    for (size_t j = 1; j < keep; ++j)
-      if ((k[j].point - k[i].point).squaredNorm() < (k[nearest].point - k[i].point).squaredNorm()) nearest = j;
-    k[nearest].impulse += k[i].impulse;
-  }
-  if (k.size() > keep) k.resize(keep);
-
-  // The kinetic energy the collision removed (world frame), this body's and the other's.
-  const Eigen::Matrix3d Rb = state->orientation.toRotationMatrix();
-  auto ke = [&](const Vec3& v, const Vec3& w) {
-    const Vec3 wb = Rb.transpose() * w;
-    return 0.5 * state->mass * v.squaredNorm() + 0.5 * wb.dot(state->principal_inertia.cwiseProduct(wb));
-  };
-  const double own_loss = ke(c.v0, c.w0) - ke(state->linear_velocity, state->angular_velocity);
-  double other_loss = 0;
-  if (c.other_inverse_mass > 0) {
-    const std::optional<BodyState> o = c.other.valid() ? world_.body_state(c.other) : std::nullopt;
-    const Vec3 v_now = o ? o->linear_velocity : Vec3(c.other_v0 - c.impulse * c.other_inverse_mass);
-    other_loss = 0.5 / c.other_inverse_mass * (c.other_v0.squaredNorm() - v_now.squaredNorm());
-  }
-  // The strain energy is shared by the two bodies as their compliances (1 - nu^2) / E (Hertz).
-  const std::optional<Material> other_material = material_of(c.other);
-  const double mine = (1 - b.material.poisson_ratio * b.material.poisson_ratio) / b.material.youngs_modulus;
-  const double theirs = other_material ? (1 - other_material->poisson_ratio * other_material->poisson_ratio) / other_material->youngs_modulus : 0;
-  const double removed = (own_loss + other_loss) * mine / (mine + theirs);
-
-  // The impact in the body's rest frame.
-  const Eigen::Matrix3d R = b.frame.rest_to_world(*state);
-  ImpactInput in;
-  in.contacts = k;
-  if (c.weight > 0) event.impact_point = c.point_sum / c.weight;
-  in.body_velocity = R.transpose() * (c.v0 - c.other_v0);
-  in.body_angular_velocity = R.transpose() * c.w0;
-  in.other_mass = c.other_inverse_mass > 0 ? 1 / c.other_inverse_mass : std::numeric_limits<double>::infinity();
-  in.other_material = other_material;
-
-  Result<ImpactLoad<double>> load = make_impact_load(body, in, settings_.load);
-  if (!load) {
-    report_.errors.push_back("impact load: " + load.error().message);
-    return;
-  }
-  event.ms.load = detail::lap_ms(tp);
-  Result<ImpactSolution<double>> solution = solve_impact(body, load->load, settings_.solve);
-  if (!solution) {
-    report_.errors.push_back("solve: " + solution.error().message);
-    return;
-  }
-  Result<StrainEnergy<double>> energy = strain_energy(body, solution.value());
-  if (!energy) {
-    report_.errors.push_back("strain energy: " + energy.error().message);
-    return;
-  }
-  event.ms.solve = detail::lap_ms(tp);
-  event.strain_energy_uncapped = energy->total;
-  event.kinetic_energy_removed = removed;
-  if (settings_.cap_energy) apply_energy_cap(cap_strain_energy(energy->total, removed), energy.value());
-  event.strain_energy = energy->total;
-  for (const ContactPatch& p : load->patches) event.contact_time = std::max(event.contact_time, p.contact_time);
-
-  // Budgets on the pieces of this event: the points are capped; a concave body can give more
-  // pieces than points (a region that falls apart), so a result over the budget is redone with
-  // proportionally fewer points.
-  FractureSettings fs = b.fracture;
-  event.seed = fs.seed = detail::mix_seed(b.fracture.seed, events_);
-  const int limit = std::min(settings_.max_pieces_per_event, room);
-  if (limit < fs.max_points) {
-    fs.max_points = limit;
-    report_.budgets.push_back(limit == room ? "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may add " +
-                                                  std::to_string(std::max(room, 0))
-                                            : "pieces per event: " + std::to_string(limit));
-  }
-  if (fs.max_points < 2) {
-    report_.unbroken.push_back({c.body, c.speed_change, event.strain_energy, "debris budget reached"});
-    return;
-  }
-  RigidMotion<double> motion;
-  motion.center = body.mass.center;
-  motion.linear_velocity = R.transpose() * state->linear_velocity;
-  motion.angular_velocity = R.transpose() * state->angular_velocity;
-  Result<FractureResult<double>> fractured = Error{ErrorCode::InternalError, "not run"};
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    fractured = fracture_body(body.mesh, energy.value(), body.material, motion, fs, scratch_);
-    if (!fractured || !fractured->fractured || static_cast<int>(fractured->pieces.size()) <= limit) break;
-    fs.max_points = std::max(2, fs.max_points * limit / static_cast<int>(fractured->pieces.size()) - 1);
-  }
-  if (!fractured) {
-    report_.errors.push_back("fracture: " + fractured.error().message);
-    return;
-  }
-  if (fractured->fractured && static_cast<int>(fractured->pieces.size()) > limit) {
-    report_.budgets.push_back("pieces: " + std::to_string(fractured->pieces.size()) + " pieces over the limit of " + std::to_string(limit) +
-                              "; the body stays whole");
-    report_.unbroken.push_back({c.body, c.speed_change, event.strain_energy, "piece budget"});
-    return;
-  }
-  if (!fractured->fractured) {
-    report_.unbroken.push_back({c.body, c.speed_change, event.strain_energy, fractured->reason});
-    return;
-  }
-  ++events_;
-  FractureResult<double>& r = fractured.value();
-  event.ms.points = r.ms_points;
-  event.ms.split = r.ms_split;
-  event.ms.pieces = r.ms_pieces;
-  event.ms.velocity = r.ms_velocity;
-  tp = std::chrono::steady_clock::now();
-
-  // Swap the body for its pieces.
-  event.parent = c.body;
-  event.depth = b.depth;
-  event.impulse = c.impulse;
-  event.speed_change = c.speed_change;
-  event.fracture_energy = r.fracture_energy;
-  event.points = r.points;
-  event.points_budget_reached = r.points_budget_reached;
-  event.hash = hash_pieces(r);
-  const Breakable parent = std::move(b);
-  bodies_.erase(found);
-  prepared_tets_ -= parent.tets;
-  debris_.erase(c.body);
-  world_.destroy_body(c.body);
-  // A piece that breaks again gives its pieces its own group: they then also ignore the siblings
-  // of their parent that they overlap at creation, instead of being pushed out of them.
-  const std::uint64_t group = parent.group != 0 ? parent.group : ++groups_;
-  parts_ms_ = 0;
-  for (size_t i = 0; i < r.pieces.size(); ++i) {
-    Piece<double>& piece = r.pieces[i];
-    detail::RestFrame frame;
-    frame.center = r.mass[i].center;
-    frame.axes = r.principal[i].axes;
-    frame.moments = r.principal[i].moments.cwiseMax(1e-12 * r.principal[i].moments.maxCoeff());
-    const Vec3 center = state->position + R * (frame.center - parent.frame.center);
-    const BodyId id = create_rigid(&piece.mesh, nullptr, r.mass[i], frame, R, center, R * r.linear_velocity[i], R * r.angular_velocity[i],
-                                   parent.friction, parent.restitution, group);
-    if (!id.valid()) {
-      report_.errors.push_back("the World refused piece " + std::to_string(i));
-      continue;
-    }
-    debris_.insert(id);
-    event.collision_parts += last_parts_;
-    PieceBody pb;
-    pb.id = id;
-    pb.body_from_rest = frame.body_from_rest();
-    const double size = (piece.mesh.nodes.colwise().maxCoeff() - piece.mesh.nodes.colwise().minCoeff()).norm();
-    pb.breakable = parent.depth + 1 < settings_.max_depth && size >= settings_.min_breakable_size;
-    if (pb.breakable) {
-      Breakable child;
-      child.lazy_mesh = piece.mesh;
-      child.material = parent.prepared->material;
-      child.fracture = parent.fracture;
-      child.frame = frame;
-      child.depth = parent.depth + 1;
-      child.friction = parent.friction;
-      child.group = group;
-      child.restitution = parent.restitution;
-      bodies_[id] = std::move(child);
-    }
-    event.pieces.push_back(pb);
-  }
-  event.ms.world = detail::lap_ms(tp);
-  event.ms.parts = parts_ms_;
-  event.ms.total = detail::elapsed_ms(t0);
-  event.result = std::make_shared<const FractureResult<double>>(std::move(r));
-  report_.events.push_back(std::move(event));
 }
 
 #endif  // FRACTURE_SYSTEM_DEFINITIONS

@@ -6,6 +6,10 @@
 // the input hull's faces; edges and corners are rounded by the margin, never outside the hull.
 // btConvexHullComputer works on integer coordinates (1/10216 of the input's extent per axis), so
 // "exactly" means to about 1e-4 of the part's size.
+// Ready hulls (fracture/world/convex_hull.hpp) come already shrunk: make_hull_shape(ConvexHull)
+// only copies their vertices and margin, with no hull computation.
+
+#include <fracture/world/convex_hull.hpp>
 
 #include <Eigen/Core>
 #include <memory>
@@ -46,6 +50,10 @@ ShrunkHull shrink_hull(const std::vector<Eigen::Vector3d>& points, const HullSet
 /// A btConvexHullShape of the shrunk hull with its margin (polyhedral features not initialised:
 /// see bullet_world.hpp for why).
 std::unique_ptr<btConvexHullShape> make_hull_shape(const ShrunkHull& hull);
+
+/// A btConvexHullShape of a ready hull as given: its vertices, margin hull.margin (its faces and
+/// planes are not needed by Bullet). The hull is not checked (BulletWorld::create_body does that).
+std::unique_ptr<btConvexHullShape> make_hull_shape(const ConvexHull& hull);
 
 /// Volume of the convex hull of `points` (m^3); 0 when flat. For tests and measurements.
 double hull_volume(const std::vector<Eigen::Vector3d>& points);

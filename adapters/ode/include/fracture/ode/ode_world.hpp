@@ -18,11 +18,19 @@
 //
 // Contacts (collide):
 //  - pairs of two static geoms, of one body, or of bodies joined by a non-contact joint are skipped;
+//  - so are pairs of two small-debris bodies (RigidBodyDesc::small_debris; one flag test per pair
+//    of tracked bodies). Pairs of sleeping bodies are not: their joints are not solved (so they
+//    report nothing) until an awake body touches one of them, and then they support it in that
+//    very step (tested);
 //  - convex-convex and convex-box pairs (both geoms known to the adapter or ODE boxes) use the
 //    adapter's separating-axis contact generator (several points per face contact), not ODE's
 //    libccd path, which gives one point per pair (measured: a box resting on a box creeps and
 //    turns) and can abort on a face-to-face convex-box contact; every other pair uses dCollide;
 //  - at most kMaxContactsPerPair points are kept per geom pair, chosen to span the patch;
+//  - ODE's convex-plane collider (dCollide) finds nothing for a convex wholly below the plane, so
+//    a piece that gets from above the ground plane to wholly below it in one step falls through
+//    (measured: 19 of 40 debris hulls of 1-10 cm dropped in a heap from up to 36 cm at 60 Hz, 3
+//    of 150 at 240 Hz);
 //  - surface: mode dContactApprox1 (mu is a Coulomb coefficient: the friction bound scales with
 //    the normal force), mu = sqrt(mu_a * mu_b), bounce = max(e_a, e_b) with dContactBounce only
 //    when it is > 0 (bounce_vel kBounceVelocity); dContactFDir1 along the sliding velocity when
@@ -31,6 +39,11 @@
 //    those of the stiff contact the solver computed;
 //  - friction and restitution: the body's (create_body, adopt) or the geom's (add_ground_plane,
 //    add_static_box, set_material), else kDefaultFriction and 0.
+//
+// Sleeping: bodies made by create_body have ODE's auto-disable on, with BodySettings' thresholds
+// (see there; adopted bodies keep their own settings); BodyState::asleep is !dBodyIsEnabled. ODE
+// re-enables a disabled body when an enabled one touches it (island walk), and never disables a
+// body without a joint (mid-air).
 //
 // Sibling groups: tracked bodies with the same non-zero sibling_group whose bounding boxes overlap
 // in the first step after the later of the two was created are "blocked": collide() skips them
@@ -53,7 +66,7 @@
 // which an LCP failure is seen): step() solves under one process-wide lock and reseeds QuickStep's
 // generator first, so the same world state gives the same step in any thread. If you step ODE
 // yourself from several threads, serialize the solver calls the same way.
-// Nothing throws: unusable input gives an invalid id.
+// Nothing throws: unusable input gives an invalid id (and last_error() for create_body).
 
 #include <ode/ode.h>
 
@@ -63,6 +76,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -107,18 +121,52 @@ class OdeWorld final : public World {
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
 
+  /// How create_body makes bodies (read at each create_body).
+  struct BodySettings {
+    /// ODE auto-disable (per body): disabled once it has touched something (has a joint) and
+    /// stayed below both thresholds (instantaneous speeds, one sample, as Bullet tests them) for
+    /// sleeping_time; the angular threshold is raised per body to linear_sleeping_threshold / r
+    /// (r: its furthest vertex from the centre of mass) as Bullet's is. Bullet's values and
+    /// reasons (fracture/bullet/bullet_world.hpp, BodySettings), measured on ODE: random debris
+    /// hulls (16-32 vertices, 1-10 cm) come to exact rest under dWorldStep (|v|, |w| 0 to
+    /// rounding) and were all asleep 2.1-3.0 s after their drop (40 isolated or in a heap, 60 and
+    /// 240 Hz; 12 heaps of 30 of 1-5 cm at 240 Hz: 2.5-3.4 s); in a heap of 150 (QuickStep) they
+    /// twitch at up to 0.04 m/s and 5 rad/s, and 147 were asleep by 4.8 s (9.0 s with 1 rad/s for
+    /// all; the other 3 fell through the ground, see the header comment); a body sliding at
+    /// 0.5 m/s stays awake (tests/ode).
+    double linear_sleeping_threshold = 0.1;   ///< (m/s)
+    double angular_sleeping_threshold = 1.0;  ///< (rad/s), raised per body as above
+    double sleeping_time = 2.0;               ///< (s); infinity (or not >= 0): never disabled
+  };
+  void set_body_settings(const BodySettings& settings) { settings_ = settings; }
+  const BodySettings& body_settings() const { return settings_; }
+  /// Why the last create_body (or create_bodies) refusal happened ("" if none has).
+  const std::string& last_error() const { return error_; }
+
   // --- fracture::World ---------------------------------------------------------------------
-  /// One ODE body with dMassSetParameters(mass, centre 0, diag(principal_inertia)) and one
-  /// dCreateConvex geom per part (the part's hull, positioned by its vertex centroid so the geom
-  /// origin is inside it). Invalid id when a part has fewer than 4 points, a flat hull or
-  /// non-finite points, mass or an inertia is not positive and finite, the pose or velocities
-  /// are not finite, friction < 0 or restitution outside [0, 1].
+  /// One ODE body with dMassSetParameters(mass, centre 0, diag(principal_inertia)), auto-disable
+  /// per BodySettings, and one dCreateConvex geom per part and per ready hull, positioned by its
+  /// vertex mean so the geom origin is inside it: a part is the hull of its points
+  /// (btConvexHullComputer, reduced to kMaxHullVertices); a ready hull (RigidBodyDesc::hulls,
+  /// margin 0 = collision_margin()) is copied as given, with no hull computation
+  /// (detail::make_convex_polyhedron: its faces must be counter-clockwise from outside and close
+  /// the surface); a ready hull with a margin != 0 is made for an engine with margins, and its
+  /// vertices are used as a part (the body is then its shrunk polytope, smaller by the margin).
+  /// Invalid id, with last_error(), when there are no parts and no hulls, a part has fewer than 4
+  /// points, a flat hull or non-finite points, a ready hull is unusable, mass or an inertia is not
+  /// positive and finite, the pose or velocities are not finite, friction < 0 or restitution
+  /// outside [0, 1].
   BodyId create_body(const RigidBodyDesc& desc) override;
+  /// destroy_body(remove), then create_body for each; ODE has no batch insertion (dBodyCreate and
+  /// dCreateConvex each insert one object), so only the adapter's tables are reserved once.
+  void create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) override;
+  /// 0: ODE's collision surface is the geometry itself; ready hulls must not be shrunk.
+  double collision_margin() const override { return 0; }
   /// Destroys a body create_body made (its geoms and hull arrays too); an adopted body is only
   /// forgotten. Ignores invalid or stale ids.
   void destroy_body(BodyId id) override;
-  /// Pose and velocities from ODE; mass infinity for a kinematic body. For an adopted body the
-  /// inertia reported is the diagonal of its dMass (its axes should be principal).
+  /// Pose and velocities from ODE; mass infinity for a kinematic body; asleep when disabled. For an
+  /// adopted body the inertia reported is the diagonal of its dMass (its axes should be principal).
   std::optional<BodyState> body_state(BodyId id) const override;
   ContactEvents contact_events() const override { return {events_.data(), events_.size()}; }
   void clear_contact_events() override;
@@ -186,6 +234,7 @@ class OdeWorld final : public World {
   struct Part {
     dGeomID geom = nullptr;
     std::unique_ptr<detail::ConvexPolyhedron> shape;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // of the geom in the body frame (m)
   };
   struct Slot {
     dBodyID body = nullptr;
@@ -195,6 +244,7 @@ class OdeWorld final : public World {
     Material material;
     std::uint64_t sibling_group = 0;
     std::uint64_t created_step = 0;  // step_count_ when it was made
+    bool small_debris = false;
   };
   struct PendingContact {  // a contact joint of the current step
     dJointFeedback* feedback;
@@ -209,7 +259,9 @@ class OdeWorld final : public World {
   int slot_index(dBodyID body) const;  // -1: not tracked
   BodyId id_of(int index) const;
   Material material_of(dGeomID geom) const;
-  bool sibling_blocked(dBodyID b1, dBodyID b2);
+  static const char* make_parts(const RigidBodyDesc& desc, std::vector<Part>& parts);
+  BodyId fail(const char* why);
+  bool sibling_blocked(int i1, int i2);
   int find_contacts(dGeomID o1, dGeomID o2);
   static void near_callback(void* self, dGeomID o1, dGeomID o2);
   void collide_space(dSpaceID space);
@@ -225,6 +277,8 @@ class OdeWorld final : public World {
   bool owns_group_ = false;
   double step_size_ = kDefaultStepSize;
   StepSolver solver_;
+  BodySettings settings_;
+  std::string error_;
   int joints_this_step_ = 0;  // contact joints collide() made since the last after_step
   int lcp_fallbacks_ = 0;
   struct Snapshot {  // a body's state before a dWorldStep, for the fallback
