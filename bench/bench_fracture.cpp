@@ -13,12 +13,8 @@
 #include <vector>
 
 #include "common/json_line.hpp"
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/fem/material.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 
@@ -156,25 +152,23 @@ int main(int argc, char** argv) {
     // A drop onto the ground at 6 m/s: one contact at the lowest node, impulse m v (1 + e), e = 0.
     int lowest = 0;
     body.mesh.nodes.col(2).minCoeff(&lowest);
-    fracture::ImpactInput impact;
+    fracture::BreakInput input;
     fracture::Contact contact;
     contact.point = body.mesh.nodes.row(lowest).transpose();
     contact.normal = Vec3(0, 0, 1);
     contact.impulse = Vec3(0, 0, body.mass.mass * 6.0);
-    impact.contacts.push_back(contact);
-    impact.body_velocity = Vec3(0, 0, -6.0);
-    fracture::RigidMotion<double> motion;
-    motion.center = body.mass.center;
+    input.impact.contacts.push_back(contact);
+    input.impact.body_velocity = Vec3(0, 0, -6.0);
+    input.motion.center = body.mass.center;
+    fracture::BreakSettings break_settings;
+    break_settings.cap_energy = false;  // the solve's energy as it is (this benchmark never capped it)
+    break_settings.collision_shapes = false;
 
-    auto solve = [&](fracture::StrainEnergy<double>& energy) {
-      auto load = fracture::make_impact_load(body, impact);
-      fracture::SolveSettings solve_settings;
-      solve_settings.compute_residual = false;  // as FractureSystem solves: an engine reads no residual
-      auto solution = fracture::solve_impact(body, load->load, solve_settings);
-      energy = fracture::strain_energy(body, solution.value()).value();
-    };
-    fracture::StrainEnergy<double> energy;
-    solve(energy);
+    // The energy field of the impact, for the toughness search and the naive loop (BrokenBody has
+    // its total only): the stages break_body runs, with its settings.
+    auto load = fracture::make_impact_load(body, input.impact, break_settings.load);
+    auto solution = fracture::solve_impact(body, load->load, break_settings.solve);
+    const fracture::StrainEnergy<double> energy = fracture::strain_energy(body, solution.value()).value();
     const Vec3 lo = body.mesh.nodes.colwise().minCoeff().transpose(), hi = body.mesh.nodes.colwise().maxCoeff().transpose();
 
     for (int target : targets) {
@@ -190,26 +184,24 @@ int main(int argc, char** argv) {
       fracture::FractureResult<double> r;
       for (int it = 0; it < 40; ++it) {
         settings.toughness = std::sqrt(lo_g * hi_g);
-        r = fracture::fracture_body(body.mesh, energy, glass, motion, settings).value();
+        r = fracture::fracture_body(body.mesh, energy, glass, input.motion, settings).value();
         const double n = static_cast<double>(r.pieces.size());
         if (std::abs(n / target - 1) < 0.1) break;
         (n > target ? lo_g : hi_g) = settings.toughness;
       }
       if (!r.fractured) std::fprintf(stderr, "warning: no fracture at Gc %g J/m^2: %s\n", settings.toughness, r.reason.c_str());
       std::vector<double> t_solve, t_points, t_split, t_pieces, t_velocity, t_total;
-      fracture::FractureScratch<double> scratch;  // as an engine keeps one (FractureSystem does)
+      fracture::BreakScratch scratch;  // as an engine keeps one (FractureSystem does)
+      break_settings.fracture = settings;
       for (int run = 0; run < runs; ++run) {
-        const auto t0 = Clock::now();
-        fracture::StrainEnergy<double> e;
-        solve(e);
-        const double s = ms_since(t0);
-        r = fracture::fracture_body(body.mesh, e, glass, motion, settings, scratch).value();
-        t_total.push_back(ms_since(t0));
-        t_solve.push_back(s);
-        t_points.push_back(r.ms_points);
-        t_split.push_back(r.ms_split);
-        t_pieces.push_back(r.ms_pieces);
-        t_velocity.push_back(r.ms_velocity);
+        fracture::BrokenBody b = fracture::break_body(body, input, break_settings, scratch).value();
+        r = std::move(b.result);
+        t_total.push_back(b.ms.total);
+        t_solve.push_back(b.ms.load + b.ms.solve);
+        t_points.push_back(b.ms.points);
+        t_split.push_back(b.ms.split);
+        t_pieces.push_back(b.ms.pieces);
+        t_velocity.push_back(b.ms.velocity);
       }
       const double split_and_pieces = median(t_points) + median(t_split) + median(t_pieces);
       double naive_ms = 0, naive_ratio = 0;

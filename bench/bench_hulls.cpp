@@ -52,11 +52,13 @@ double cpu_us() {
 }
 
 // Median CPU time (us) of each method over `runs` rounds, the methods taking turns so that they
-// see the same machine load.
+// see the same machine load, in reverse order every other round (a method that always followed
+// the same one would inherit its warm caches).
 std::vector<double> median_us(int runs, const std::vector<std::function<void()>>& methods) {
   std::vector<std::vector<double>> t(methods.size());
   for (int r = 0; r < runs; ++r)
-    for (size_t m = 0; m < methods.size(); ++m) {
+    for (size_t k = 0; k < methods.size(); ++k) {
+      const size_t m = r % 2 ? methods.size() - 1 - k : k;
       const double t0 = cpu_us();
       methods[m]();
       t[m].push_back(cpu_us() - t0);
@@ -190,7 +192,7 @@ int main(int argc, char** argv) {
   bullet.inner_radius_fraction = ours.inner_radius_fraction;
   bullet.max_vertices = max_vertices;
 
-  std::vector<double> t_qhull, t_fresh, t_exact, t_bullet, t_bullet_faces, n_points, n_input, q_vertices, q_faces, b_vertices, b_faces,
+  std::vector<double> t_qhull, t_reused, t_exact, t_bullet, t_bullet_faces, n_points, n_input, q_vertices, q_faces, b_vertices, b_faces,
       q_margin, b_margin, q_poly, q_surface, b_poly, b_surface;
   int failures = 0;
   for (const std::vector<Vec3>& cloud : clouds) {
@@ -213,7 +215,7 @@ int main(int argc, char** argv) {
     const std::vector<double> t = median_us(runs, {
         [&] { (void)fracture::collision_hull(cloud, ours); },
         [&] {
-          fracture::detail::QhullContext context;  // a fresh qhT per call instead of this thread's
+          thread_local fracture::detail::QhullContext context;  // one qhT for all calls instead of one per call
           (void)fracture::detail::collision_hull(cloud, ours, context);
         },
         [&] { (void)fracture::collision_hull(cloud, exact); },
@@ -225,7 +227,7 @@ int main(int argc, char** argv) {
         },
     });
     t_qhull.push_back(t[0]);
-    t_fresh.push_back(t[1]);
+    t_reused.push_back(t[1]);
     t_exact.push_back(t[2]);
     t_bullet.push_back(t[3]);
     t_bullet_faces.push_back(t[4]);
@@ -255,7 +257,7 @@ int main(int argc, char** argv) {
     std::printf("%-34s %9.1f %9.1f %9.1f %9.2f\n", name, median(t), quantile(t, 0.9), quantile(t, 1), total / 1000);
   };
   row("qhull collision_hull", t_qhull);
-  row("qhull, fresh qhT per call", t_fresh);
+  row("qhull, one qhT reused (thread_local)", t_reused);
   row("qhull exact hull (margin 0, all)", t_exact);
   row("bullet shrink_hull", t_bullet);
   row("bullet shrink_hull + its faces", t_bullet_faces);
@@ -286,7 +288,7 @@ int main(int argc, char** argv) {
       .add("qhull_us_median", median(t_qhull))
       .add("qhull_us_p90", quantile(t_qhull, 0.9))
       .add("qhull_us_max", quantile(t_qhull, 1))
-      .add("qhull_fresh_us_median", median(t_fresh))
+      .add("qhull_thread_local_us_median", median(t_reused))
       .add("bullet_us_median", median(t_bullet))
       .add("bullet_us_p90", quantile(t_bullet, 0.9))
       .add("bullet_us_max", quantile(t_bullet, 1))

@@ -178,6 +178,7 @@ struct RainRun {
   std::vector<double> contacts;              // per step: contact events the World reported
   std::vector<double> debris;                // per step: live debris after update()
   std::vector<double> moving;                // per second: bodies moving faster than Bullet's sleeping thresholds
+  std::vector<double> asleep;                // per second: bodies the engine has put to sleep
   std::vector<char> event;                   // per step: update() reported a fracture event
   std::vector<char> analysed;                // per step: an impact was analysed (load, solve) but broke nothing
   std::vector<fracture::FractureTimings> events;
@@ -229,10 +230,14 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
   std::set<fracture::BodyId> live(ids.begin(), ids.end());
   const int per_second = static_cast<int>(std::lround(1 / dt));
   auto count_moving = [&] {
-    int n = 0;
+    int n = 0, sleeping = 0;
     for (fracture::BodyId id : live)
-      if (auto st = world.body_state(id)) n += st->linear_velocity.norm() > 0.1 || st->angular_velocity.norm() > 1.0;
+      if (auto st = world.body_state(id)) {
+        n += st->linear_velocity.norm() > 0.1 || st->angular_velocity.norm() > 1.0;
+        sleeping += st->asleep;
+      }
     r.moving.push_back(n);
+    r.asleep.push_back(sleeping);
   };
   const auto frames = Clock::now();
   for (int k = 0; k < steps; ++k) {
@@ -384,7 +389,7 @@ struct EngineSummary {  // one engine, one repetition
   double surface_checks_ms = 0, surface_hull_ms = 0;  // what a worker add_body still does on the game thread
   // Per second of simulated time, steps without an event: rigid step, breakable engine, update (ms);
   // live debris and moving bodies (rigid rain, breakable rain) at the end of the second.
-  std::vector<double> sec_rigid, sec_engine, sec_update, sec_debris, sec_rigid_moving, sec_moving;
+  std::vector<double> sec_rigid, sec_engine, sec_update, sec_debris, sec_rigid_moving, sec_moving, sec_asleep;
 };
 
 // The fields, in CSV order: name and pointer (one table for the CSV header, rows and medians).
@@ -430,7 +435,7 @@ double value(const EngineSummary& s, const Field& f) { return f.d ? s.*(f.d) : s
 EngineSummary median_of(const std::vector<EngineSummary>& runs) {
   EngineSummary m = runs.front();
   for (auto member : {&EngineSummary::sec_rigid, &EngineSummary::sec_engine, &EngineSummary::sec_update, &EngineSummary::sec_debris,
-                      &EngineSummary::sec_rigid_moving, &EngineSummary::sec_moving})
+                      &EngineSummary::sec_rigid_moving, &EngineSummary::sec_moving, &EngineSummary::sec_asleep})
     for (size_t i = 0; i < (m.*member).size(); ++i) {
       std::vector<double> v;
       for (const EngineSummary& s : runs) v.push_back((s.*member)[i]);
@@ -481,6 +486,11 @@ int main(int argc, char** argv) {
   app.add_option("--prepare-bodies", prepare_bodies, "Bodies of the synchronous/worker preparation comparison");
   app.add_flag("!--no-pace", pace, "Do not pace the steps to dt of wall time (a game's frame rate)");
   std::string steps_csv;
+  fracture::DebrisSettings debris;
+  app.add_option("--dust-size", debris.dust_size, "Debris policy: pieces under this size (m) are dust, not simulated");
+  app.add_option("--small-size", debris.small_size, "Debris policy: pieces under this size (m) do not collide with each other");
+  app.add_option("--sleep-removal", debris.remove_after_sleep, "Debris policy: debris asleep this long (s) is removed (0: never)");
+  app.add_option("--lifetime", debris.max_lifetime, "Debris policy: debris older than this (s) is removed (0: never)");
   app.add_option("--steps-csv", steps_csv, "Write every step of the breakable rains here (engine, policy, run, step, ms, live debris)");
   app.add_option("--seed", seed, "Seed of the scene (orientations, fracture seeds)");
   CLI11_PARSE(app, argc, argv);
@@ -509,14 +519,12 @@ int main(int argc, char** argv) {
   ts.measure = false;
   fracture::Result<fracture::TetMesh<double>> mesh = fracture::tetrahedralize(surface, ts);
   if (!mesh) return std::fprintf(stderr, "%s\n", mesh.error().message.c_str()), 2;
-  const fracture::FractureSystemSettings base = game_settings(max_pieces, max_debris, max_events);
+  fracture::FractureSystemSettings base = game_settings(max_pieces, max_debris, max_events);
+  base.debris = debris;
   const RigidTemplate rigid = rigid_template(mesh.value(), material.value(), base.shapes);  // for the report (margin 0)
   // The same rain without a debris policy: every piece a full body that collides with all, none removed.
   fracture::FractureSystemSettings no_policy = base;
-  no_policy.debris.dust_size = 0;
-  no_policy.debris.small_size = 0;
-  no_policy.debris.remove_after_sleep = 0;
-  no_policy.debris.max_lifetime = 0;
+  no_policy.debris = fracture::DebrisSettings::keep_all();
   const std::vector<Drop> drops = make_drops(bodies, seed);
   const std::vector<Drop> prepare_drops(drops.begin(), drops.begin() + std::min(prepare_bodies, bodies));
   const int steps = static_cast<int>(std::ceil(seconds / dt - 1e-9));
@@ -647,6 +655,7 @@ int main(int argc, char** argv) {
         s.sec_debris.push_back(b.debris[static_cast<size_t>(std::min(steps, first + per_second) - 1)]);
         s.sec_rigid_moving.push_back(rigid_run.moving[s.sec_rigid_moving.size()]);
         s.sec_moving.push_back(b.moving[s.sec_moving.size()]);
+        s.sec_asleep.push_back(b.asleep[s.sec_asleep.size()]);
       }
       s.p99_step = percentile(b_total, 0.99);
       s.max_step = max_of(b_total);
@@ -731,12 +740,12 @@ int main(int argc, char** argv) {
                 "      (load + solve, lazy preparation of a piece) and broke nothing\n",
                 m.update_bookkeeping, m.update_analysed, static_cast<int>(m.analysed_steps));
     std::printf("    by second of simulated time (steps without an event; debris and moving bodies at the end of the second,\n"
-                "    moving: faster than 0.1 m/s or 1 rad/s):\n      %-8s %10s %10s %10s %7s %7s %14s %14s\n",
-                "second", "rigid ms", "engine ms", "update ms", "ratio", "debris", "rigid moving", "broken moving");
+                "    moving: faster than 0.1 m/s or 1 rad/s; asleep: as the engine says):\n      %-8s %10s %10s %10s %7s %7s %14s %14s %8s\n",
+                "second", "rigid ms", "engine ms", "update ms", "ratio", "debris", "rigid moving", "broken moving", "asleep");
     for (size_t i = 0; i < m.sec_rigid.size(); ++i)
-      std::printf("      %-8s %10.3f %10.3f %10.3f %7.2f %7.0f %14.0f %14.0f\n", (std::to_string(i) + "-" + std::to_string(i + 1)).c_str(),
+      std::printf("      %-8s %10.3f %10.3f %10.3f %7.2f %7.0f %14.0f %14.0f %8.0f\n", (std::to_string(i) + "-" + std::to_string(i + 1)).c_str(),
                   m.sec_rigid[i], m.sec_engine[i], m.sec_update[i], (m.sec_engine[i] + m.sec_update[i]) / m.sec_rigid[i], m.sec_debris[i],
-                  m.sec_rigid_moving[i], m.sec_moving[i]);
+                  m.sec_rigid_moving[i], m.sec_moving[i], m.sec_asleep[i]);
     std::printf("    all steps, events included: %.3f ms vs rigid %.3f ms, ratio %.2f; steps with events: %.3f ms\n", m.broken_all,
                 m.rigid_all, m.ratio_all, m.event_step);
     std::printf("  per event (ms): median %.2f, max %.2f (max over all runs %.2f); phase medians: prepare %.2f, load %.2f, solve %.2f, "

@@ -183,7 +183,11 @@ add_subdirectory(reliability)
 add_subdirectory(stability)
 
 # drop_benchmark: the main job. The reference drop's hash is pinned: the same inputs and seed
-# must give the same pieces (update the pin only for an intended change of the pieces).
+# must give the same pieces (update the pin only for an intended change of the pieces). Last
+# re-pinned (c17357c83a1c8a1a -> a9a8d9952186f4e7) when pieces started entering the world three
+# steps after their impact (placed with the parent's pose then), with Qhull collision hulls of
+# 24 vertices (48 for the registered body), Bullet's default world using two friction directions
+# and the default debris policy; the same hash with the workers on (paced) and off (unpaced).
 # CHOLMOD's supernodal factorization calls the BLAS, and OpenBLAS picks its kernels by CPU and
 # splits work by its thread count: the last bits of the solve, and so the pieces of this chaotic
 # drop, differ between machines (an AMD EPYC's Haswell kernels gave another hash than the
@@ -191,7 +195,7 @@ add_subdirectory(stability)
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
 # other pieces.
-set(FRACTURE_REFERENCE_HASH c17357c83a1c8a1a)
+set(FRACTURE_REFERENCE_HASH a9a8d9952186f4e7)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"

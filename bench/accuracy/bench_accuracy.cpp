@@ -22,7 +22,7 @@
 // 105k tets against CHOLMOD's 5-10 s, and would take longer than the rest of the run at 157k).
 //
 // Then, on each mesh (first backend, linear mode, the energy capped by the kinetic energy removed
-// as FractureSystem does), the fracture of that impact with seeds 1..--seeds, at --Gc: the series
+// as FractureSystem does: break_body), the fracture of that impact with seeds 1..--seeds, at --Gc: the series
 // (material's tensile strength, Midpoint cuts), (energy criterion only, Midpoint) and (material's
 // strength, Bisector) on the fixed-patch load, and the first of them on the Hertz load: pieces,
 // points and phase times, to see whether the piece count depends on the mesh.
@@ -41,12 +41,7 @@
 #include <string>
 #include <vector>
 
-#include "fracture/energy/cap_strain_energy.hpp"
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 
@@ -324,17 +319,21 @@ int main(int argc, char** argv) {
           std::fflush(stdout);
 
           // The fracture of this impact on this mesh, with several seeds: first backend, linear mode.
+          // break_body runs the impact again as FractureSystem does: the energy capped by the kinetic
+          // energy removed (cap_energy), then the fracture.
           if (!fracture || bi != 0 || mode != modes.front()) continue;
           const Contact& c = in.contacts.front();
-          const double removed = body_kinetic_energy_loss(body.value(), in);
-          StrainEnergy<double> e = energy.value();
-          // Energy consistency, as FractureSystem applies it (cap_energy): E_S <= kinetic energy removed.
-          const EnergyCap cap = cap_strain_energy(e.total, removed);
-          apply_energy_cap(cap, e);
-          RigidMotion<double> motion;
-          motion.center = body->mass.center;
-          motion.linear_velocity = in.body_velocity + c.impulse / body->mass.mass;
-          motion.angular_velocity = body->mass.inertia.ldlt().solve((load->patches.at(0).point - body->mass.center).cross(c.impulse));
+          BreakInput hit;
+          hit.impact = in;
+          hit.motion.center = body->mass.center;
+          hit.motion.linear_velocity = in.body_velocity + c.impulse / body->mass.mass;
+          hit.motion.angular_velocity = body->mass.inertia.ldlt().solve((load->patches.at(0).point - body->mass.center).cross(c.impulse));
+          BreakSettings bs;
+          bs.solve.mode = mode;
+          bs.collision_shapes = false;
+          bs.fracture.toughness = toughness;
+          bs.fracture.max_points = max_points;
+          BreakScratch scratch;
           // Series: the first strength and cut; on the first load also every other strength (first cut)
           // and every other cut (first strength).
           std::vector<std::pair<double, CutPlacement>> series;
@@ -345,33 +344,35 @@ int main(int argc, char** argv) {
             std::vector<double> counts;
             const double sigma = strength < 0 ? material->tensile_strength : strength;
             const char* cut_name = cut == CutPlacement::Midpoint ? "midpoint" : "bisector";
+            bs.fracture.tensile_strength = strength;
+            bs.fracture.cut = cut;
+            double e_total = 0;  // E_S after the cap (the same for every seed)
+            bool capped = false;
             for (int seed = 1; seed <= seeds; ++seed) {
-              FractureSettings fs;
-              fs.toughness = toughness;
-              fs.tensile_strength = strength;
-              fs.cut = cut;
-              fs.max_points = max_points;
-              fs.seed = static_cast<std::uint64_t>(seed);
-              const auto tf = Clock::now();
-              Result<FractureResult<double>> fr = fracture_body(body->mesh, e, material.value(), motion, fs);
-              const double ms = ms_since(tf);
-              if (!fr) return std::fprintf(stderr, "fracture: %s\n", fr.error().message.c_str()), 1;
-              const int n = fr->fractured ? static_cast<int>(fr->pieces.size()) : 1;
+              bs.fracture.seed = static_cast<std::uint64_t>(seed);
+              Result<BrokenBody> broken = break_body(body.value(), hit, bs, scratch);
+              if (!broken) return std::fprintf(stderr, "break: %s\n", broken.error().message.c_str()), 1;
+              const FractureResult<double>& fr = broken->result;
+              const double ms = broken->ms.total - broken->ms.load - broken->ms.solve;  // the fracture's part
+              e_total = broken->strain_energy;
+              capped = broken->strain_energy < broken->strain_energy_uncapped;
+              const int n = fr.fractured ? static_cast<int>(fr.pieces.size()) : 1;
               counts.push_back(n);
-              std::string reason = fr->reason;
+              std::string reason = fr.reason;
               std::replace(reason.begin(), reason.end(), '"', '\'');
               pieces_csv << '"' << lc.name << "\"," << sigma << ',' << cut_name << ',' << target << ',' << row.tets << ',' << seed << ','
-                         << e.total << ',' << removed << ',' << (cap.capped ? 1 : 0) << ',' << (toughness > 0 ? toughness : material->toughness)
-                         << ',' << (fr->fractured ? 1 : 0) << ',' << n << ',' << fr->points << ',' << (fr->points_budget_reached ? 1 : 0) << ','
-                         << fr->crack_area << ',' << fr->fracture_energy << ',' << fr->max_principal_stress << ',' << fr->ms_points << ','
-                         << fr->ms_split << ',' << fr->ms_pieces << ',' << fr->ms_velocity << ',' << ms << ",\"" << reason << "\"\n"
+                         << e_total << ',' << broken->kinetic_energy_removed << ',' << (capped ? 1 : 0) << ','
+                         << (toughness > 0 ? toughness : material->toughness) << ',' << (fr.fractured ? 1 : 0) << ',' << n << ',' << fr.points
+                         << ',' << (fr.points_budget_reached ? 1 : 0) << ',' << fr.crack_area << ',' << fr.fracture_energy << ','
+                         << fr.max_principal_stress << ',' << fr.ms_points << ',' << fr.ms_split << ',' << fr.ms_pieces << ',' << fr.ms_velocity
+                         << ',' << ms << ",\"" << reason << "\"\n"
                          << std::flush;
             }
             std::sort(counts.begin(), counts.end());
             std::printf("  %-11s %6d tets fracture over %d seeds, strength %.3g MPa, %s cuts: pieces median %.1f, min %.0f, max %.0f "
                         "(E_S %.4g J%s)\n",
-                        lc.name.c_str(), row.tets, seeds, sigma / 1e6, cut_name, median(counts), counts.front(), counts.back(), e.total,
-                        cap.capped ? ", capped" : "");
+                        lc.name.c_str(), row.tets, seeds, sigma / 1e6, cut_name, median(counts), counts.front(), counts.back(), e_total,
+                        capped ? ", capped" : "");
             std::fflush(stdout);
           }
         }

@@ -22,12 +22,11 @@
 #include "embedded_mesh.hpp"
 #include "engine_scene.hpp"
 #include "fem/box_mesh.hpp"
-#include "fracture/energy/cap_strain_energy.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/energy/strain_energy.hpp"
 #include "fracture/fem/impact_load.hpp"
 #include "fracture/fem/prepared_body.hpp"
 #include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/world/fracture_system.hpp"
@@ -146,31 +145,28 @@ struct Outcome {
 Outcome naive_landing(const fracture::PreparedBody<double>& body, double speed, double J, double dt, std::uint64_t seed, double strength) {
   int lowest = 0;
   body.mesh.nodes.col(2).minCoeff(&lowest);
-  ImpactInput in;
+  fracture::BreakInput in;
   Contact c;
   c.point = body.mesh.nodes.row(lowest).transpose();
   c.impulse = Vector3d(0, 0, J);
-  in.contacts = {c};
-  in.body_velocity = Vector3d(0, 0, -speed);
-  in.contact_time = dt;
-  auto load = value_or_die(fracture::make_impact_load(body, in), "load");
-  auto sol = value_or_die(fracture::solve_impact(body, load.load), "solve");
-  auto e = value_or_die(fracture::strain_energy(body, sol), "energy");
+  in.impact.contacts = {c};
+  in.impact.body_velocity = Vector3d(0, 0, -speed);
+  in.impact.contact_time = dt;
+  in.motion.center = body.mass.center;
+  in.kinetic_energy_removed = 0.5 * body.mass.mass * speed * speed;  // fully inelastic landing
+  fracture::BreakSettings bs;
+  bs.fracture.max_points = 32;
+  bs.fracture.seed = seed;
+  bs.fracture.tensile_strength = strength;
+  bs.collision_shapes = false;
+  fracture::BreakScratch scratch;
+  const fracture::BrokenBody b = value_or_die(fracture::break_body(body, in, bs, scratch), "break");
   Outcome o;
-  o.energy_uncapped = e.total;
+  o.energy_uncapped = b.strain_energy_uncapped;
+  o.energy = b.strain_energy;
   o.contact_time = dt;
   o.impulse = J;
-  const double removed = 0.5 * body.mass.mass * speed * speed;  // fully inelastic landing
-  fracture::apply_energy_cap(fracture::cap_strain_energy(e.total, removed), e);
-  o.energy = e.total;
-  fracture::FractureSettings fs;
-  fs.max_points = 32;
-  fs.seed = seed;
-  fs.tensile_strength = strength;
-  fracture::RigidMotion<double> m;
-  m.center = body.mass.center;
-  auto r = value_or_die(fracture::fracture_body(body.mesh, e, body.material, m, fs), "fracture");
-  o.pieces = r.fractured ? static_cast<int>(r.pieces.size()) : 1;
+  o.pieces = b.broken ? static_cast<int>(b.result.pieces.size()) : 1;
   return o;
 }
 

@@ -134,6 +134,8 @@ DropResult run_drop(const DropConfig& c) {
       r.ms_shapes += e.ms.shapes;
       r.collision_parts += e.collision_parts;
       r.event_depths.push_back(e.depth);
+      r.event_ms.push_back(e.ms);
+      r.event_pieces.push_back(static_cast<int>(e.pieces.size()));
       {  // SPEC §7: the swap adds E_S - E_F of kinetic energy, no more (dust takes its share out of the world)
         double pieces_ke = 0;
         for (const auto& p : e.pieces)

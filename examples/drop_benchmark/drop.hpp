@@ -78,6 +78,8 @@ struct DropResult {
   double world_us_per_piece = 0;  ///< simulation-thread time of the swaps per body created (us)
   std::string hash = "0";         ///< of every event's pieces, in order
   std::vector<int> event_depths;  ///< depth of each event (0: the dropped body, 1: one of its pieces, ...)
+  std::vector<fracture::FractureTimings> event_ms;  ///< each event's phases (ms)
+  std::vector<int> event_pieces;  ///< each event's pieces
   std::vector<std::string> budgets;  ///< every budget message the system reported
   int unbroken = 0;               ///< impacts above the threshold that broke nothing
   std::string first_unbroken_reason;  ///< why the first of them did not break

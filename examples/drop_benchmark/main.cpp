@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;
   app.add_flag("--no-pace", no_pace, "Step as fast as possible instead of at the engine's rate (a single drop paces by default; sweeps never)");
+  int delay = -1, max_inserts = -1;
+  app.add_option("--delay", delay, "Steps from an impact's decision to its pieces' insertion (FractureSystemSettings::insert_delay_steps)");
+  app.add_option("--max-inserts", max_inserts, "Bodies created per step at most (FractureSystemSettings::max_inserts_per_step; 0: no limit)");
   int max_depth = -1;
   app.add_option("--max-depth", max_depth, "Fracture generations: 1 = only the dropped body breaks (default 2: its pieces too)");
   drop::SweepSpec sweep;
@@ -86,7 +89,13 @@ int main(int argc, char** argv) {
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
   if (c.threads < -1 || c.threads > 256) return fail("--threads must be in [-1, 256]");
   if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
-  if (max_depth != -1) c.tune = [max_depth](fracture::FractureSystemSettings& s) { s.max_depth = max_depth; };
+  if (delay < -1 || delay > 100) return fail("--delay must be in [0, 100] steps");
+  if (max_inserts < -1) return fail("--max-inserts must be >= 0");
+  c.tune = [max_depth, delay, max_inserts](fracture::FractureSystemSettings& s) {
+    if (max_depth != -1) s.max_depth = max_depth;
+    if (delay != -1) s.insert_delay_steps = delay;
+    if (max_inserts != -1) s.max_inserts_per_step = max_inserts;
+  };
   if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness")
     return fail("--sweep must be height or toughness");
   if (!sweep.parameter.empty() && (!(sweep.steps >= 1 && sweep.steps <= 1000) || !std::isfinite(sweep.from) || !std::isfinite(sweep.to)))
@@ -157,7 +166,13 @@ int main(int argc, char** argv) {
                 r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_shapes, r.ms_world, r.world_us_per_piece, r.bodies_created,
                 r.prepare_ms, r.step_ms, r.p99_step_ms, r.max_step_ms, r.max_update_ms, r.insert_latency_steps, r.mass_rel_error,
                 r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio, r.collision_parts);
-  else
+  for (size_t i = 0; i < r.event_ms.size(); ++i) {
+    const fracture::FractureTimings& t = r.event_ms[i];
+    std::printf("  event %zu: %d pieces; workers %.1f ms (solve %.1f, split %.1f, pieces %.1f, shapes %.1f); simulation thread: swap %.2f ms, "
+                "waited %.1f ms\n", i + 1, r.event_pieces[i], t.pipeline, t.load + t.solve, t.points + t.split, t.pieces + t.velocity, t.shapes,
+                t.world, t.wait);
+  }
+  if (!r.fractured)
     std::printf("  did not break%s%s (preparation %.1f ms, mean step %.3f ms)\n", r.unbroken ? ": " : "", r.first_unbroken_reason.c_str(),
                 r.prepare_ms, r.step_ms);
 

@@ -9,11 +9,7 @@
 #include <vector>
 
 #include "common/json_line.hpp"
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/mesh/check_surface.hpp"
 #include "fracture/mesh/io_vtk.hpp"
 #include "fracture_tool/body_input.hpp"
@@ -115,37 +111,35 @@ int run_fracture(const FractureOptions& o) {
   Result<PreparedBody<double>> body = prepare_body(mesh.value(), material.value());
   if (!body) return report_bad_input(body.error().message);
 
-  ImpactInput in;
+  BreakInput in;
   Contact c;
   c.point = Eigen::Vector3d(o.point[0], o.point[1], o.point[2]);
   c.impulse = Eigen::Vector3d(o.impulse[0], o.impulse[1], o.impulse[2]);
-  in.contacts = {c};
-  RigidMotion<double> motion;
-  motion.center = body->mass.center;
-  if (!o.velocity.empty()) in.body_velocity = Eigen::Vector3d(o.velocity[0], o.velocity[1], o.velocity[2]);
-  // The pieces start from the body's motion just after the impulse.
-  motion.linear_velocity = in.body_velocity + c.impulse / body->mass.mass;
+  in.impact.contacts = {c};
+  if (!o.velocity.empty()) in.impact.body_velocity = Eigen::Vector3d(o.velocity[0], o.velocity[1], o.velocity[2]);
+  // The pieces start from the body's motion just after the impulse, which acts at the contact
+  // point projected onto the surface (as make_impact_load projects it).
+  const Eigen::Vector3d projected = body->boundary.tree.closest(c.point).point;
+  in.motion.center = body->mass.center;
+  in.motion.linear_velocity = in.impact.body_velocity + c.impulse / body->mass.mass;
+  in.motion.angular_velocity = body->mass.inertia.ldlt().solve((projected - body->mass.center).cross(c.impulse));
 
-  auto t0 = std::chrono::steady_clock::now();
-  Result<ImpactLoad<double>> load = make_impact_load(body.value(), in);
-  if (!load) return report_bad_input(load.error().message);
-  motion.angular_velocity = body->mass.inertia.ldlt().solve((load->patches.at(0).point - body->mass.center).cross(c.impulse));
-  Result<ImpactSolution<double>> solution = solve_impact(body.value(), load->load);
-  if (!solution) return report_bad_input(solution.error().message);
-  Result<StrainEnergy<double>> energy = strain_energy(body.value(), solution.value());
-  if (!energy) return report_bad_input(energy.error().message);
-  const double ms_solve = ms_since(t0);
-  Result<FractureResult<double>> fractured = fracture_body(body->mesh, energy.value(), material.value(), motion, settings);
-  if (!fractured) return report_bad_input(fractured.error().message);
-  const double ms_total = ms_since(t0);
-  const FractureResult<double>& r = fractured.value();
+  BreakSettings bs;
+  bs.cap_energy = false;  // the tool reports the solve's E_S as it is
+  bs.fracture = settings;
+  bs.collision_shapes = false;
+  BreakScratch scratch;
+  Result<BrokenBody> broken = break_body(body.value(), in, bs, scratch);
+  if (!broken) return report_bad_input(broken.error().message);
+  const double ms_solve = broken->ms.load + broken->ms.solve, ms_total = broken->ms.total;
+  const FractureResult<double>& r = broken->result;
 
   if (!o.out.empty() && r.fractured)
     if (Status s = write_outputs(o.out, r); !s) return report_bad_input(s.error().message);
 
-  const Balance b = r.fractured ? check_balance(body.value(), motion, r) : Balance{};
+  const Balance b = r.fractured ? check_balance(body.value(), in.motion, r) : Balance{};
   char hash[32];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.fractured ? hash_pieces(r) : 0));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(broken->hash));
   const double Gc = o.toughness > 0 ? o.toughness : material->toughness;
   std::printf("%s: %d tets, %s (Gc %.4g J/m^2); strain energy %.6g J, eta*E_S %.6g J\n", o.mesh.input.c_str(), body->num_tets(),
               o.material.c_str(), Gc, r.strain_energy, r.available_energy);

@@ -114,7 +114,7 @@ TEST_CASE("break_body's collision hulls hold each piece and sit in its principal
     // The centre of mass is inside a single-hull piece (engines' CCD and contact need it).
     if (shape.hulls.size() == 1) CHECK(shape.hulls[0].inner_radius > 0);
   }
-  // Measured 0.068 of a piece's size at 32 support vertices (the reduction cuts corners).
+  // The reduction to support vertices cuts corners (measured 0.068 of a piece's size at 32).
   CHECK(worst_excess < 0.1);
 }
 

@@ -57,7 +57,8 @@ double max_outside(const std::vector<Vec3>& points, const std::vector<Eigen::Vec
 }
 
 // Everything an engine relies on, to `tol` (m): a closed polytope with unit outward planes,
-// counter-clockwise faces on their planes, every vertex inside every plane, V - E + F = 2.
+// counter-clockwise faces on their planes, every vertex inside every plane, V - E + F = 2, no
+// needle edges.
 void check_polytope(const ConvexHull& h, double tol) {
   REQUIRE(h.num_vertices() >= 4);
   REQUIRE(h.num_faces() >= 4);
@@ -88,6 +89,13 @@ void check_polytope(const ConvexHull& h, double tol) {
     CHECK(directed.count({edge.second, edge.first}) == 1);
   }
   for (int u : uses) CHECK(u >= 3);
+  // No near-duplicate vertices (a shrink splits vertices where more than three planes meet).
+  Vec3 lo = h.vertices[0], hi = lo;
+  for (const Vec3& v : h.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const auto& [edge, count] : directed)
+    shortest = std::min(shortest, (h.vertices[static_cast<size_t>(edge.first)] - h.vertices[static_cast<size_t>(edge.second)]).norm());
+  CHECK(shortest > 1e-9 * (hi - lo).norm());
   const int edges = static_cast<int>(directed.size()) / 2;
   CHECK(h.num_vertices() - edges + h.num_faces() == 2);
   CHECK(volume(h) > 0);
@@ -218,6 +226,20 @@ TEST_CASE("collision_hull keeps most of the volume of dense clouds within its ve
   }
 }
 
+TEST_CASE("collision_hull welds the vertices of a shrunk apex where four planes nearly meet", "[pieces][hull]") {
+  // A square pyramid's apex: shrunk, its four planes meet in two vertices 1e-13..1e-11 m apart
+  // unless one corner is exactly in place.
+  for (double offset : {0.0, 1e-10, 1e-8}) {
+    INFO("corner offset " << offset);
+    const std::vector<Vec3> pyramid = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1 + offset, 0}, {0, 0, 1}};
+    auto hull = fracture::collision_hull(pyramid, settings(0.01));
+    REQUIRE(hull.ok());
+    check_polytope(*hull, 1e-12);
+    CHECK(hull->num_vertices() == 5);
+    CHECK(hull->num_faces() == 5);
+  }
+}
+
 TEST_CASE("collision_hull clamps the margin to a quarter of a thin slab's inner radius", "[pieces][hull]") {
   const double t = 0.01;  // half thickness (m)
   std::vector<Vec3> slab;
@@ -329,7 +351,7 @@ TEST_CASE("collision_hull's inner radius is <= 0 when the origin is outside", "[
   CHECK(outside->inner_radius >= inside->inner_radius - 0.5 - 1e-12);  // the origin moved by 0.5 m
 }
 
-TEST_CASE("collision_hull gives the same hulls on several threads and with a fresh qhull context", "[pieces][hull]") {
+TEST_CASE("collision_hull gives the same hulls on several threads and with one qhull context reused", "[pieces][hull]") {
   std::vector<std::vector<Vec3>> clouds;
   for (std::uint64_t seed = 40; seed < 60; ++seed) clouds.push_back(cloud(seed, 300, Vec3(0.3, 0.2, 0.1)));
   auto hulls = [&] {
@@ -342,9 +364,9 @@ TEST_CASE("collision_hull gives the same hulls on several threads and with a fre
   std::thread ta([&] { a = hulls(); }), tb([&] { b = hulls(); });
   ta.join();
   tb.join();
+  fracture::detail::QhullContext reused;
   for (size_t i = 0; i < clouds.size(); ++i) {
-    fracture::detail::QhullContext fresh;
-    const ConvexHull c = fracture::detail::collision_hull(clouds[i], settings(0.005), fresh).value();
+    const ConvexHull c = fracture::detail::collision_hull(clouds[i], settings(0.005), reused).value();
     for (const ConvexHull* h : std::initializer_list<const ConvexHull*>{&a[i], &b[i], &c}) {
       CHECK(h->vertices == reference[i].vertices);
       CHECK(h->planes == reference[i].planes);

@@ -2,11 +2,7 @@
 // load -> quasi-static solve -> strain energy -> fracture, at several impacts and seeds.
 #include <catch2/catch.hpp>
 
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture_checks.hpp"
@@ -37,23 +33,27 @@ const fracture::PreparedBody<double>& prepared(const std::string& name) {
 }
 
 // An impact at the extreme node of the body along -direction, the body moving along
-// `direction` at `speed` (m/s) onto a static ground: impulse m v against the motion.
-fracture::StrainEnergy<double> impact(const fracture::PreparedBody<double>& body, const Vec3& direction, double speed) {
+// `direction` at `speed` (m/s) onto a static ground: impulse m v against the motion, broken with
+// `settings` (the solve's energy, uncapped), the pieces starting from `motion`.
+fracture::FractureResult<double> impact(const fracture::PreparedBody<double>& body, const Vec3& direction, double speed,
+                                        const fracture::FractureSettings& settings, fracture::RigidMotion<double> motion = {}) {
   int extreme = 0;
   (body.mesh.nodes * direction).maxCoeff(&extreme);
-  fracture::ImpactInput input;
+  fracture::BreakInput input;
   fracture::Contact contact;
   contact.point = body.mesh.nodes.row(extreme).transpose();
   contact.impulse = -direction.normalized() * body.mass.mass * speed;
-  input.contacts.push_back(contact);
-  input.body_velocity = direction.normalized() * speed;
-  auto load = fracture::make_impact_load(body, input);
-  REQUIRE(load.ok());
-  auto solution = fracture::solve_impact(body, load->load);
-  REQUIRE(solution.ok());
-  auto energy = fracture::strain_energy(body, solution.value());
-  REQUIRE(energy.ok());
-  return energy.value();
+  input.impact.contacts.push_back(contact);
+  input.impact.body_velocity = direction.normalized() * speed;
+  input.motion = motion;
+  fracture::BreakSettings bs;
+  bs.cap_energy = false;
+  bs.fracture = settings;
+  bs.collision_shapes = false;
+  fracture::BreakScratch scratch;
+  auto broken = fracture::break_body(body, input, bs, scratch);
+  REQUIRE(broken.ok());
+  return std::move(broken->result);
 }
 
 }  // namespace
@@ -63,7 +63,6 @@ TEST_CASE("Fractures of spot and fandisk conserve volume, momentum and energy, w
   const auto& body = prepared(name);
   const fracture::Material glass = fracture::materials::glass();
   const Vec3 direction = GENERATE(Vec3(0, 0, -1), Vec3(0.6, -0.3, -0.74));
-  const auto energy = impact(body, direction, 8.0);
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     fracture::FractureSettings settings;
     settings.seed = seed;
@@ -73,29 +72,25 @@ TEST_CASE("Fractures of spot and fandisk conserve volume, momentum and energy, w
     motion.center = body.mass.center;
     motion.linear_velocity = -direction.normalized() * 2.0;  // rebounding
     motion.angular_velocity = Vec3(0.3, -0.1, 0.2);
-    auto result = fracture::fracture_body(body.mesh, energy, glass, motion, settings);
-    REQUIRE(result.ok());
-    INFO(name << " seed " << seed << ": " << result->pieces.size() << " pieces, E_S " << result->strain_energy << " J, E_F "
-              << result->fracture_energy << " J");
+    const fracture::FractureResult<double> result = impact(body, direction, 8.0, settings, motion);
+    INFO(name << " seed " << seed << ": " << result.pieces.size() << " pieces, E_S " << result.strain_energy << " J, E_F "
+              << result.fracture_energy << " J");
     const double min_volume = settings.min_piece_volume_fraction * body.mass.volume;
-    fracture_test::check_fracture_invariants(body.mesh, glass.density, motion, result.value(), min_volume);
+    fracture_test::check_fracture_invariants(body.mesh, glass.density, motion, result, min_volume);
   }
 }
 
 TEST_CASE("A gentle touch does not break spot - a harder one gives more pieces", "[fracture][pipeline]") {
   const auto& body = prepared("spot.obj");
-  const fracture::Material glass = fracture::materials::glass();
   auto count = [&](double speed) {
-    const auto energy = impact(body, Vec3(0, 0, -1), speed);
     double sum = 0;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       fracture::FractureSettings settings;
       settings.seed = seed;
       settings.tensile_strength = 0;  // the energy criterion alone
-      auto r = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
-      REQUIRE(r.ok());
-      UNSCOPED_INFO(speed << " m/s seed " << seed << ": E_S " << r->strain_energy << " J, " << r->points << " points, " << r->pieces.size() << " pieces");
-      sum += r->fractured ? static_cast<double>(r->pieces.size()) : 1.0;
+      const fracture::FractureResult<double> r = impact(body, Vec3(0, 0, -1), speed, settings);
+      UNSCOPED_INFO(speed << " m/s seed " << seed << ": E_S " << r.strain_energy << " J, " << r.points << " points, " << r.pieces.size() << " pieces");
+      sum += r.fractured ? static_cast<double>(r.pieces.size()) : 1.0;
     }
     return sum / 4;
   };
@@ -108,18 +103,14 @@ TEST_CASE("A gentle touch does not break spot - a harder one gives more pieces",
 TEST_CASE("The stress criterion: no crack while the largest principal stress is below the strength", "[fracture][pipeline]") {
   const auto& body = prepared("spot.obj");
   const fracture::Material glass = fracture::materials::glass();
-  const auto energy = impact(body, Vec3(0, 0, -1), 1.0);
   fracture::FractureSettings settings;  // the material's strength: 45 MPa
-  auto held = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
-  REQUIRE(held.ok());
-  INFO("max principal stress " << held->max_principal_stress << " Pa, E_S " << held->strain_energy << " J");
-  CHECK_FALSE(held->fractured);
-  CHECK(held->max_principal_stress > 0);
-  CHECK(held->max_principal_stress < glass.tensile_strength);
-  CHECK_THAT(held->reason, Catch::Contains("principal stress"));
-  // The same field breaks a material that holds less than that stress.
-  settings.tensile_strength = 0.5 * held->max_principal_stress;
-  auto broke = fracture::fracture_body(body.mesh, energy, glass, {}, settings);
-  REQUIRE(broke.ok());
-  CHECK(broke->fractured);
+  const fracture::FractureResult<double> held = impact(body, Vec3(0, 0, -1), 1.0, settings);
+  INFO("max principal stress " << held.max_principal_stress << " Pa, E_S " << held.strain_energy << " J");
+  CHECK_FALSE(held.fractured);
+  CHECK(held.max_principal_stress > 0);
+  CHECK(held.max_principal_stress < glass.tensile_strength);
+  CHECK_THAT(held.reason, Catch::Contains("principal stress"));
+  // The same impact (the same field) breaks a material that holds less than that stress.
+  settings.tensile_strength = 0.5 * held.max_principal_stress;
+  CHECK(impact(body, Vec3(0, 0, -1), 1.0, settings).fractured);
 }

@@ -6,11 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/fracture_checks.hpp"
@@ -60,36 +56,32 @@ TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly
     auto body = fracture::prepare_body(mesh.value(), fracture::materials::glass());
     REQUIRE(body.ok());
     const double speed = 4;
-    fracture::ImpactInput input;
+    fracture::BreakInput input;
     fracture::Contact contact;
     int corner = 0;
     mesh->nodes.rowwise().sum().minCoeff(&corner);
     contact.point = mesh->nodes.row(corner).transpose();
     contact.impulse = Vec3(0, 0, 1) * body->mass.mass * speed;
-    input.contacts.push_back(contact);
-    input.body_velocity = Vec3(0, 0, -speed);
-    auto load = fracture::make_impact_load(body.value(), input);
-    REQUIRE(load.ok());
-    auto solution = fracture::solve_impact(body.value(), load->load);
-    REQUIRE(solution.ok());
-    auto energy = fracture::strain_energy(body.value(), solution.value());
-    REQUIRE(energy.ok());
-    REQUIRE(std::isfinite(energy->total));
-    REQUIRE(energy->total > 0);
-    o.energy_per_volume = energy->total / body->mass.volume;
-    fracture::FractureSettings fs;
-    fs.tensile_strength = 0;
-    fs.toughness = 8.2 * L;
-    fracture::RigidMotion<double> motion;
-    motion.center = body->mass.center;
-    motion.linear_velocity = Vec3(0.3, -0.2, 1.0);  // rebounding (m/s)
-    motion.angular_velocity = Vec3(0.3, 0.1, -0.2) / L;  // the same rim speeds at every size
-    auto result = fracture::fracture_body(body->mesh, energy.value(), fracture::materials::glass(), motion, fs);
-    REQUIRE(result.ok());
-    o.pieces = result->pieces.size();
-    REQUIRE(result->fractured);
-    fracture_test::check_fracture_invariants(body->mesh, body->material.density, motion, result.value(),
-                                             fs.min_piece_volume_fraction * body->mass.volume);
+    input.impact.contacts.push_back(contact);
+    input.impact.body_velocity = Vec3(0, 0, -speed);
+    input.motion.center = body->mass.center;
+    input.motion.linear_velocity = Vec3(0.3, -0.2, 1.0);  // rebounding (m/s)
+    input.motion.angular_velocity = Vec3(0.3, 0.1, -0.2) / L;  // the same rim speeds at every size
+    fracture::BreakSettings bs;
+    bs.cap_energy = false;  // the solve's energy as it is
+    bs.fracture.tensile_strength = 0;
+    bs.fracture.toughness = 8.2 * L;
+    bs.collision_shapes = false;
+    fracture::BreakScratch scratch;
+    auto broken = fracture::break_body(body.value(), input, bs, scratch);
+    REQUIRE(broken.ok());
+    REQUIRE(std::isfinite(broken->strain_energy));
+    REQUIRE(broken->strain_energy > 0);
+    o.energy_per_volume = broken->strain_energy / body->mass.volume;
+    o.pieces = broken->result.pieces.size();
+    REQUIRE(broken->result.fractured);
+    fracture_test::check_fracture_invariants(body->mesh, body->material.density, input.motion, broken->result,
+                                             bs.fracture.min_piece_volume_fraction * body->mass.volume);
     return o;
   };
   for (double L : {1e-4, 1e4}) {

@@ -50,7 +50,7 @@ class ScriptedWorld final : public fracture::World {
   std::map<std::uint32_t, fracture::BodyState> bodies;
 
   fracture::BodyId create_body(const fracture::RigidBodyDesc& d) override {
-    if (d.parts.empty() || !(d.mass > 0)) return {};
+    if ((d.parts.empty() && d.hulls.empty()) || !(d.mass > 0)) return {};
     fracture::BodyState s;
     s.position = d.position;
     s.orientation = d.orientation;

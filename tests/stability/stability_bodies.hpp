@@ -6,12 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "fracture/energy/cap_strain_energy.hpp"
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
-#include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 
@@ -57,33 +52,22 @@ inline fracture::ImpactInput landing(const fracture::PreparedBody<double>& body,
   return in;
 }
 
-/// Load, solve, energy (capped at the kinetic energy the landing removed, as FractureSystem does).
-struct Solved {
-  fracture::StrainEnergy<double> energy;
-  double uncapped = 0;      ///< E_S of the solve (J)
-  double contact_time = 0;  ///< t_c used (s)
-};
-inline Solved solve(const fracture::PreparedBody<double>& body, const fracture::ImpactInput& in, bool cap = true) {
-  auto load = fracture::make_impact_load(body, in);
-  REQUIRE(load.ok());
-  auto sol = fracture::solve_impact(body, load->load);
-  REQUIRE(sol.ok());
-  auto e = fracture::strain_energy(body, sol.value());
-  REQUIRE(e.ok());
-  Solved out{std::move(e.value()), 0, load->patches[0].contact_time};
-  out.uncapped = out.energy.total;
-  if (cap) {
-    const double removed = 0.5 * body.mass.mass * in.body_velocity.squaredNorm();
-    fracture::apply_energy_cap(fracture::cap_strain_energy(out.energy.total, removed), out.energy);
-  }
-  return out;
-}
-
-/// The parent's motion after a fully inelastic landing (at rest), as FractureSystem passes it.
-inline fracture::RigidMotion<double> landed(const fracture::PreparedBody<double>& body) {
-  fracture::RigidMotion<double> m;
-  m.center = body.mass.center;
-  return m;
+/// break_body on the landing `in`: the energy capped at the kinetic energy the landing removed
+/// (unless `cap` is false), the parent at rest after it (fully inelastic), as FractureSystem does.
+inline fracture::BrokenBody land(const fracture::PreparedBody<double>& body, const fracture::ImpactInput& in,
+                                 const fracture::FractureSettings& fs, bool cap = true) {
+  fracture::BreakInput input;
+  input.impact = in;
+  input.motion.center = body.mass.center;
+  input.kinetic_energy_removed = 0.5 * body.mass.mass * in.body_velocity.squaredNorm();
+  fracture::BreakSettings settings;
+  settings.cap_energy = cap;
+  settings.fracture = fs;
+  settings.collision_shapes = false;
+  fracture::BreakScratch scratch;
+  auto broken = fracture::break_body(body, input, settings, scratch);
+  REQUIRE(broken.ok());
+  return std::move(broken.value());
 }
 
 }  // namespace stability

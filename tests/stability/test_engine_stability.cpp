@@ -99,6 +99,7 @@ StackResult heavy_on_light(const std::string& engine, std::uint64_t seed) {
   fracture::World& world = scene->world();
   fracture::FractureSystemSettings settings;
   settings.max_depth = 2;
+  settings.debris = fracture::DebrisSettings::keep_all();  // every piece a full body: the stack is the point
   fracture::FractureSystem system(world, settings);
   const double lowest = small_spot().nodes.col(2).minCoeff();
   fracture::BreakableDesc d = glass_body({0, 0, 3.0 - lowest}, {0, 0, 0});

@@ -39,21 +39,19 @@ TEST_CASE("Stability: an impulse divided by the engine's step depends on dt - th
   std::vector<int> naive_pieces, hertz_pieces;
   double hertz_energy = 0, hertz_tc = 0;
   for (const double dt : dts) {
-    const stability::Solved naive = stability::solve(body, stability::landing(body, kDropSpeed, dt));
-    const stability::Solved hertz = stability::solve(body, stability::landing(body, kDropSpeed));  // dt is not an input
-    auto rn = fracture_body(body.mesh, naive.energy, body.material, stability::landed(body), fs);
-    auto rh = fracture_body(body.mesh, hertz.energy, body.material, stability::landed(body), fs);
-    REQUIRE(rn.ok());
-    REQUIRE(rh.ok());
-    naive_energy.push_back(naive.uncapped);
-    naive_stress.push_back(rn->max_principal_stress);
-    naive_pieces.push_back(rn->fractured ? static_cast<int>(rn->pieces.size()) : 1);
-    hertz_pieces.push_back(rh->fractured ? static_cast<int>(rh->pieces.size()) : 1);
-    hertz_energy = hertz.uncapped;
+    const BrokenBody naive = stability::land(body, stability::landing(body, kDropSpeed, dt), fs);
+    const BrokenBody hertz = stability::land(body, stability::landing(body, kDropSpeed), fs);  // dt is not an input
+    const FractureResult<double>& rn = naive.result;
+    const FractureResult<double>& rh = hertz.result;
+    naive_energy.push_back(naive.strain_energy_uncapped);
+    naive_stress.push_back(rn.max_principal_stress);
+    naive_pieces.push_back(rn.fractured ? static_cast<int>(rn.pieces.size()) : 1);
+    hertz_pieces.push_back(rh.fractured ? static_cast<int>(rh.pieces.size()) : 1);
+    hertz_energy = hertz.strain_energy_uncapped;
     hertz_tc = hertz.contact_time;
     std::printf("dt = 1/%-4.0f s: J/dt: E_S %.4e J, max stress %.3g MPa, %d pieces | Hertz t_c %.3e s: E_S %.4e J, %d pieces\n", 1 / dt,
-                naive.uncapped, rn->max_principal_stress / 1e6, naive_pieces.back(), hertz.contact_time, hertz.uncapped,
-                hertz_pieces.back());
+                naive.strain_energy_uncapped, rn.max_principal_stress / 1e6, naive_pieces.back(), hertz.contact_time,
+                hertz.strain_energy_uncapped, hertz_pieces.back());
   }
   // The naive model: E_S ~ 1/dt^2 exactly (linear solve), and the outcome changes with dt.
   CHECK(naive_energy[3] / naive_energy[1] == Approx(16.0).epsilon(0.02));
@@ -75,7 +73,6 @@ TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces
   // clamps cut points 10% away from the nodes (SplitSettings::clamp; 0.001 is the smallest it
   // accepts, the naive split).
   const PreparedBody<double>& body = stability::glass_spot();
-  const stability::Solved hit = stability::solve(body, stability::landing(body, 12.0), false);
   const double mean_tet = body.mass.volume / body.mesh.num_tets();
   const double bins[] = {0.1, 1, 2, 5, 10, 20, 180};
   struct Quality {
@@ -92,13 +89,12 @@ TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces
     fs.tensile_strength = 0;
     fs.seed = 5;
     fs.min_piece_volume_fraction = 0;  // keep every piece: the quality of the split alone
-    auto r = fracture_body(body.mesh, hit.energy, body.material, stability::landed(body), fs);
-    REQUIRE(r.ok());
-    REQUIRE(r->fractured);
+    const FractureResult<double> r = stability::land(body, stability::landing(body, 12.0), fs, false).result;
+    REQUIRE(r.fractured);
     Quality q;
     q.counts.assign(std::size(bins), 0);
-    q.pieces = r->pieces.size();
-    for (const auto& p : r->pieces)
+    q.pieces = r.pieces.size();
+    for (const auto& p : r.pieces)
       for (int t = 0; t < p.mesh.num_tets(); ++t) {
         Eigen::Vector3d x[4];
         for (int k = 0; k < 4; ++k) x[k] = p.mesh.nodes.row(p.mesh.tets(t, k)).transpose();
@@ -150,7 +146,6 @@ TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no pi
   // the parent; an unmerged crumb has no such bound.
   const PreparedBody<double>& body = stability::glass_spot();
   const double speed = 12.0;
-  const stability::Solved hit = stability::solve(body, stability::landing(body, speed));
   auto run = [&](double fraction, std::uint64_t seed) {
     FractureSettings fs;
     fs.cut = CutPlacement::Bisector;
@@ -158,10 +153,9 @@ TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no pi
     fs.seed = seed;
     fs.min_piece_volume_fraction = fraction;
     if (fraction == 0) fs.cut_clamp = 1e-3;  // the naive split: no clamp (the smallest accepted) and no merging
-    auto r = fracture_body(body.mesh, hit.energy, body.material, stability::landed(body), fs);
-    REQUIRE(r.ok());
-    REQUIRE(r->fractured);
-    return std::move(r.value());
+    FractureResult<double> r = stability::land(body, stability::landing(body, speed), fs).result;
+    REQUIRE(r.fractured);
+    return r;
   };
   double naive_speed = 0, merged_speed = 0, naive_min_volume = 1e30, merged_min_volume = 1e30, cap = 1e30;
   int merged_count = 0;
@@ -196,16 +190,13 @@ TEST_CASE("Stability: an impact far above the budget - the naive loop's work gro
   // A 60 m/s landing with a low toughness: the energy criterion alone would keep adding points
   // (and cut tets) far past what a scene needs. The points budget stops it and says so.
   const PreparedBody<double>& body = stability::glass_spot();
-  const stability::Solved hit = stability::solve(body, stability::landing(body, 60.0));
-  Material weak = body.material;
-  weak.toughness = 0.5;
   auto run = [&](int max_points) {
     FractureSettings fs;
+    fs.toughness = 0.5;  // weak glass (J/m^2)
     fs.max_points = max_points;
-    auto r = fracture_body(body.mesh, hit.energy, weak, stability::landed(body), fs);
-    REQUIRE(r.ok());
-    REQUIRE(r->fractured);
-    return std::move(r.value());
+    FractureResult<double> r = stability::land(body, stability::landing(body, 60.0), fs).result;
+    REQUIRE(r.fractured);
+    return r;
   };
   const FractureResult<double> unbounded = run(100000), budget = run(64);
   std::printf("60 m/s landing, Gc 0.5 J/m^2: no budget: %d points, %zu pieces, %d cut tets, %.0f ms | budget 64: %d points (reached: %s), %zu "

@@ -19,7 +19,8 @@
 //     half-space n.(x - c) <= h (h > 0) is the dual point n / h, and every facet N.y + o = 0 of the
 //     dual points' hull is the vertex c - N / o of S; S's faces are the dual hull's vertices. Faces
 //     of S where more than three planes meet split into several vertices;
-//  5. S has more than max_vertices vertices: the hull of its support vertices (inside S) instead.
+//  5. S's vertices closer than 1e-7 r welded (dropped), or more than max_vertices of them: the hull
+//     of the remaining support vertices (inside S) instead.
 // Each qhull run costs some 15 us of setup whatever its size (qh_new_qhull checks its random
 // generator and reads the CPU clock on every run), so the steps avoid runs: a piece whose hull is
 // over budget typically takes three (support points, dual, reduced S).
@@ -46,15 +47,17 @@ namespace fracture {
 struct CollisionHullSettings {
   double margin = 0;                    ///< (m) the engine's collision margin: the hull's planes move inward by it
   double inner_radius_fraction = 0.25;  ///< the shrink never exceeds this fraction of the hull's inner radius (about its vertex centroid)
-  int max_vertices = 32;                ///< at most this many vertices (support points along directions spread over the sphere)
+  /// At most this many vertices (support points along directions spread over the sphere). On a
+  /// 0.5 m body's pieces with a 4 mm margin: 16 vertices 0.19 ms a hull, 24 0.26 ms, 32 0.36 ms.
+  int max_vertices = 24;
 };
 
 namespace detail {
 
-/// One qhT (8.8 kB: on the heap, not on a worker's small stack), reused run after run. Every run
-/// ends with qh_freeqhull(!qh_ALL) + qh_memfreeshort: the next run's setup allocates new pools
-/// (qh_initqhull_mem), so keeping the old ones would leak them. qhull writes its warnings and
-/// errors to the null device, never to the engine's stdout/stderr.
+/// One qhT (8.8 kB: on the heap, not on a worker's small stack) for a few runs in a row. Every run
+/// ends with qh_freeqhull(!qh_ALL) + qh_memfreeshort: reusing the short-memory pools across runs
+/// leaks (measured: 240 MB over 10^4 hulls). qhull writes its warnings and errors to the null
+/// device, never to the engine's stdout/stderr.
 class QhullContext {
  public:
   QhullContext() : qh_(std::make_unique<qhT>()) {
@@ -98,12 +101,6 @@ class QhullContext {
   std::FILE* sink_ = nullptr;
   bool live_ = false;
 };
-
-/// This thread's QhullContext: saves the qhT setup and pool allocations of a fresh one per call.
-inline QhullContext& thread_qhull_context() {
-  thread_local QhullContext context;
-  return context;
-}
 
 /// A finished qhull hull, copied out.
 struct QhullFacets {
@@ -272,6 +269,22 @@ inline Status input_hull(const std::vector<Eigen::Vector3d>& points, int max_ver
   return {};
 }
 
+/// Drops the points of `p` closer than `tolerance` (m) to a point kept before them, and says whether
+/// it dropped any: S's vertices where more than three planes nearly meet come out as clusters with
+/// edges of 1e-12 of its size, which engines handle badly. Keeping a subset keeps the hull inside S.
+inline bool weld(std::vector<Eigen::Vector3d>& p, double tolerance) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.x() < b.x(); });
+  size_t kept = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    bool near = false;
+    for (size_t k = kept; k-- > 0 && p[i].x() - p[k].x() < tolerance;) near = near || (p[i] - p[k]).norm() < tolerance;
+    if (!near) p[kept++] = p[i];
+  }
+  const bool dropped = kept < p.size();
+  p.resize(kept);
+  return dropped;
+}
+
 /// The faces of S straight from the dual hull (no further qhull run): face j of S is dual vertex
 /// j, i.e. the shrunk plane of H's facet dual.source[j]; its vertices are the dual facets around it.
 inline QhullFacets shrunk_faces(const QhullFacets& dual, std::vector<Eigen::Vector3d> vertices, const std::vector<Eigen::Vector4d>& planes,
@@ -334,7 +347,7 @@ inline ConvexHull engine_hull(QhullFacets facets, double margin, bool exact_norm
   return hull;
 }
 
-/// collision_hull with a given qhull context (the benchmark compares a fresh one per call).
+/// collision_hull with a given qhull context (bench_hulls compares one reused across calls).
 inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& points, const CollisionHullSettings& settings,
                                          QhullContext& qhull) {
   using Vec3 = Eigen::Vector3d;
@@ -381,7 +394,13 @@ inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& poi
       return Error{ErrorCode::InternalError, "collision_hull: the dual hull does not contain the centroid"};
     shrunk.push_back(c + plane.head<3>() / plane.w());
   }
-  if (shrunk.size() <= max_vertices) return engine_hull(shrunk_faces(dual, std::move(shrunk), hull.planes, margin), margin, true);
+  if (shrunk.size() <= max_vertices) {
+    std::vector<Vec3> welded = shrunk;
+    if (!weld(welded, 1e-7 * inner)) return engine_hull(shrunk_faces(dual, std::move(shrunk), hull.planes, margin), margin, true);
+    shrunk = std::move(welded);
+  } else {
+    weld(shrunk, 1e-7 * inner);
+  }
   if (Status s = run(support_vertices(shrunk, settings.max_vertices), "shrunk hull's support vertices", hull); !s) return s.error();
   return engine_hull(std::move(hull), margin, false);
 }
@@ -393,9 +412,11 @@ inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& poi
 /// never outside it), reduced to at most max_vertices support vertices (the reduced hull lies inside
 /// the shrunk one). Re-entrant (no globals). Errors (fracture::Result, see include/fracture/result.hpp):
 /// fewer than 4 points, a non-finite point, a flat/collinear/coincident set (no volume).
-/// Each thread keeps one qhull context (thread_local), which saves its setup on every call.
 inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& points, const CollisionHullSettings& settings = {}) {
-  return detail::collision_hull(points, settings, detail::thread_qhull_context());
+  // A qhull context per call costs ~4 us (qhT, null device); one kept per thread (thread_local)
+  // measured no faster in bench_hulls, so nothing outlives the call.
+  detail::QhullContext qhull;
+  return detail::collision_hull(points, settings, qhull);
 }
 
 }  // namespace fracture

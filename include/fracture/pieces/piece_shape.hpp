@@ -21,8 +21,9 @@ struct PieceShapeSettings {
   CollisionHullSettings hull;  ///< margin (m, the engine's: World::collision_margin()) and vertex budget
   ConvexPartsSettings parts;   ///< the decomposition of large, clearly concave pieces
   /// (m) pieces whose bounding-box diagonal is below this get one hull without a concavity test:
-  /// the test costs more than a small piece's hull error is worth.
-  double min_concave_size = 0.1;
+  /// the test and the extra hulls cost more than a small piece's hull error is worth (on a 0.5 m
+  /// body's 144 pieces: 0.73 ms a piece at 0.25 m, 1.26 ms at 0.1 m, 0.61 ms with no test).
+  double min_concave_size = 0.25;
 };
 
 /// A piece's body frame and collision shape.

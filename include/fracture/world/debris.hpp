@@ -27,8 +27,19 @@ struct DebrisSettings {
   /// (m) smaller pieces are small debris: they collide with everything but each other
   /// (RigidBodyDesc::small_debris); 0: off.
   double small_size = 0.05;
-  double remove_after_sleep = 2.0;  ///< (s) a piece asleep this long is removed; 0: never
+  /// (s) a piece at rest this long is removed; 0: never. At rest: asleep in the engine, or moving
+  /// slower than rest_speed (its centre, and its rim by its angular velocity): an engine keeps a
+  /// heap of debris awake while any piece of it jitters, so its own sleep comes late or never.
+  double remove_after_sleep = 1.0;
+  double rest_speed = 0.05;         ///< (m/s)
   double max_lifetime = 0;          ///< (s) a piece older than this is removed; 0: never
+
+  /// No policy: every piece a full body that collides with all and stays (max_debris still holds).
+  static DebrisSettings keep_all() {
+    DebrisSettings s;
+    s.dust_size = s.small_size = s.remove_after_sleep = s.max_lifetime = 0;
+    return s;
+  }
 };
 
 namespace detail {
@@ -39,7 +50,7 @@ class DebrisTable {
   struct Entry {
     long long born = 0;        // update() count at creation
     double size = 0;           // bounding-box diagonal (m)
-    double asleep_for = 0;     // (s) of continuous sleep
+    double asleep_for = 0;     // (s) of continuous rest
   };
 
   void add(BodyId id, long long step, double size) { entries_[id] = Entry{step, size, 0.0}; }
@@ -48,9 +59,9 @@ class DebrisTable {
   int size() const { return static_cast<int>(entries_.size()); }
   const std::map<BodyId, Entry>& entries() const { return entries_; }
 
-  /// Advances sleep clocks by dt (s) from the world's states and returns, in id order, the pieces
-  /// the policy removes now (asleep too long, too old, or gone from the world: those are only
-  /// forgotten, `gone` receives them).
+  /// Advances rest clocks by dt (s) from the world's states and returns, in id order, the pieces
+  /// the policy removes now (at rest too long, or too old). Pieces gone from the world are only
+  /// forgotten; `gone` receives them.
   std::vector<BodyId> expire(const World& world, const DebrisSettings& policy, long long step, double dt, std::vector<BodyId>& gone) {
     std::vector<BodyId> out;
     for (auto it = entries_.begin(); it != entries_.end();) {
@@ -61,7 +72,9 @@ class DebrisTable {
         continue;
       }
       Entry& e = it->second;
-      e.asleep_for = s->asleep ? e.asleep_for + dt : 0.0;
+      const double v = policy.rest_speed;
+      const bool resting = s->asleep || (s->linear_velocity.squaredNorm() < v * v && s->angular_velocity.norm() * 0.5 * e.size < v);
+      e.asleep_for = resting ? e.asleep_for + dt : 0.0;
       const bool slept = policy.remove_after_sleep > 0 && e.asleep_for >= policy.remove_after_sleep;
       const bool old = policy.max_lifetime > 0 && static_cast<double>(step - e.born) * dt >= policy.max_lifetime;
       if (slept || old) out.push_back(it->first);

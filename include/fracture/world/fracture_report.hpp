@@ -37,7 +37,7 @@ struct FractureTimings {
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
   double shapes = 0;    ///< collision hulls of the pieces (piece_shape)
   double pipeline = 0;  ///< all of the worker's part
-  double world = 0;     ///< simulation thread: removing the body and creating the pieces' bodies, over every step it took
+  double world = 0;     ///< simulation thread: the swap (removing the body, creating the pieces' bodies)
   double wait = 0;      ///< simulation thread: update() blocked on the worker at the insertion step (0 when it was ready)
   double total = 0;     ///< pipeline + world
 };
@@ -83,7 +83,7 @@ struct StepReport {
   std::vector<UnbrokenImpact> unbroken;
   std::vector<BodyId> prepared;       ///< bodies whose preparation finished this step (now breakable)
   int in_flight = 0;        ///< impacts decided whose pieces are not all in the world yet (after this update)
-  int deferred_pieces = 0;  ///< pieces left for a later step by the insertion budget (after this update)
+  int deferred_pieces = 0;  ///< pieces of swaps the insertion budget left for a later step
   double wait_ms = 0;       ///< of `ms`, blocked waiting for workers' results
   double insert_ms = 0;     ///< of `ms`, creating pieces' bodies and removing their parents
   int removed_debris = 0;   ///< pieces the debris policy removed (asleep, too old, or to make room under max_debris)

@@ -107,8 +107,9 @@ struct FractureSystemSettings {
   int worker_threads = -1;
   Executor* executor = nullptr;  ///< the engine's job system (not owned, must outlive the system); overrides worker_threads
   /// Pieces enter the world this many update()s after their impact was decided (0: in the same
-  /// update). The work must fit in it: at 60 Hz, 2 steps give the workers 33 ms.
-  int insert_delay_steps = 2;
+  /// update). The work should fit in it (at 60 Hz, 3 steps give the workers 50 ms), else update()
+  /// waits for it: a 10k-tet body into 180 pieces is 90 ms of worker time on 2 shared cores.
+  int insert_delay_steps = 3;
   // --- budgets ---
   int max_events_per_step = 4;    ///< impacts decided per update (the strongest first)
   int max_pieces_per_event = 64;  ///< caps FractureSettings::max_points
@@ -120,11 +121,14 @@ struct FractureSystemSettings {
   long long tet_budget = 300000;    ///< prepared tets over the whole scene
   int max_tets_per_body = 20000;    ///< surface input: the most tets one body gets from the budget
   int min_tets_per_body = 1000;     ///< surface input: below this share the body stays unbreakable
-  /// Bodies created per update() at most (0: no limit); the rest wait for the next steps,
-  /// moving ballistically meanwhile. Deterministic.
-  int max_inserts_per_step = 0;
-  /// (ms) insertion stops for this update() once it has taken this long (0: no limit). Bounds the
-  /// simulation thread's cost per step, but which step a piece enters then depends on the machine.
+  /// Pieces' bodies created per update() at most (0: no limit): a swap that would go over it waits
+  /// for the next update(), its parent whole meanwhile (a swap is never split: siblings created in
+  /// different steps would not ignore each other). The first swap of an update() always goes ahead.
+  /// Deterministic.
+  int max_inserts_per_step = 100;
+  /// (ms) no further swap starts in an update() once insertion has taken this long (0: no limit).
+  /// Bounds the simulation thread's cost per step, but which step a piece enters then depends on
+  /// the machine.
   double max_insert_ms_per_step = 0;
   DebrisSettings debris;            ///< what enters the engine, and when debris leaves it
   // --- preparation ---
@@ -241,30 +245,19 @@ class FractureSystem {
     bool hit_this_step = false;
     double speed_change = 0;
   };
-  // A piece waiting for its body (insertion budget), moving ballistically meanwhile.
-  struct WaitingPiece {
-    size_t index = 0;  // in the result and in the event's pieces
-    double size = 0;   // bounding-box diagonal (m)
-    bool breakable = false;
-    RigidBodyDesc desc;
-  };
-  // An impact decided, its pieces not all in the world yet.
+  // An impact decided, its pieces not in the world yet.
   struct InFlight {
     BodyId body;
-    long long insert_step = 0;  // update() count at which its pieces enter
+    long long insert_step = 0;  // update() count at which its pieces are due
     long long decided_step = 0;
     std::shared_ptr<BreakJob> job;
     FractureEvent event;        // what is known at the decision
     RigidMotion<double> motion; // the rest-frame motion the pipeline started the pieces from
-    bool swapped = false;       // the parent left bodies_; `waiting` holds the pieces still to insert
-    bool parent_in_world = true;
+    std::shared_ptr<BrokenBody> broken;  // set when the result broke the body (settled)
+    int bodies = 0;             // bodies its pieces need (dust excluded)
     bool finished = false;      // nothing left to do (reported, or dropped)
-    Breakable parent;           // moved out of bodies_ at the swap
-    std::shared_ptr<const BrokenBody> broken;
-    std::deque<WaitingPiece> waiting;
   };
 
-  void create_pool();
   BodyId create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
                       const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution, std::uint64_t group);
   int target_tets_for(double volume) const;
@@ -281,9 +274,7 @@ class FractureSystem {
                                   ScratchPool& scratch, Executor* executor);
   ImpactInput impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed, FractureEvent& event) const;
   void settle(InFlight& f);
-  void start_swap(InFlight& f, BreakOutput& out);
-  bool insert_waiting(InFlight& f, std::chrono::steady_clock::time_point t0, int& inserted);
-  void advance_waiting(InFlight& f, double dt);
+  void swap(InFlight& f);
   void make_room(int count);
   void apply_debris_policy();
   void remove_debris(BodyId id);
@@ -370,14 +361,6 @@ inline ConvexHull bounding_box_hull(const PieceShape& shape) {
   return box;
 }
 
-// Advances a body description by dt (s) of free flight under gravity g: the ballistic motion of
-// a piece that waits for its body.
-inline void advance_ballistic(RigidBodyDesc& d, const Eigen::Vector3d& g, double dt) {
-  d.position += d.linear_velocity * dt + 0.5 * g * dt * dt;
-  d.linear_velocity += g * dt;
-  const double angle = d.angular_velocity.norm() * dt;
-  if (angle > 0) d.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, d.angular_velocity.normalized())) * d.orientation).normalized();
-}
 }  // namespace detail
 
 FRACTURE_INLINE FractureSystem::FractureSystem(World& world, FractureSystemSettings settings) : world_(world), settings_(std::move(settings)) {
@@ -460,6 +443,9 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
   const PrepareSettings prepare = settings_.prepare;
   const Material material = desc.material;
   const bool on_worker = settings_.prepare_on_worker && executor_;
+  // The registered body is the artist's object as it rolls and lands: twice a piece's vertices.
+  PieceShapeSettings shapes = settings_.shapes;
+  shapes.hull.max_vertices *= 2;
 
   TetMesh<double> mesh;
   if (from_surface) {
@@ -473,7 +459,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
       // The rigid body exists before its tets: the hull of the surface, the surface's exact mass.
       std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed->num_vertices()));
       for (int i = 0; i < closed->num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed->vertices.row(i).transpose();
-      const BodyId body = create(detail::hull_shape(hull, mass, settings_.shapes.hull), mass);
+      const BodyId body = create(detail::hull_shape(hull, mass, shapes.hull), mass);
       if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
       if (target < settings_.min_tets_per_body) {
         pending_budgets_.push_back("tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
@@ -507,7 +493,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
 
   const MassProperties<double> mass = mass_properties(mesh, desc.material.density);
   if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::DegenerateElement, "add_body: the mesh has no volume"};
-  const BodyId body = create(piece_shape(mesh, mass, principal_frame<double>(mass.inertia), settings_.shapes), mass);
+  const BodyId body = create(piece_shape(mesh, mass, principal_frame<double>(mass.inertia), shapes), mass);
   if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
   if (on_worker) {
     b.job = post_preparation([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
@@ -837,8 +823,12 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   bs.cap_energy = settings_.cap_energy;
   bs.fracture = b.fracture;
   event.seed = bs.fracture.seed = detail::mix_seed(b.fracture.seed, decisions_++);
-  bs.max_pieces = settings_.max_pieces_per_event;
-  if (bs.max_pieces < bs.fracture.max_points) report_.budgets.push_back("pieces per event: " + std::to_string(bs.max_pieces));
+  // No event makes more pieces than max_debris can hold (older debris makes room for the rest).
+  bs.max_pieces = std::max(2, std::min(settings_.max_pieces_per_event, settings_.max_debris + (debris_.contains(c.body) ? 1 : 0)));
+  if (bs.max_pieces < bs.fracture.max_points)
+    report_.budgets.push_back(bs.max_pieces < settings_.max_pieces_per_event
+                                  ? "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may make " + std::to_string(bs.max_pieces)
+                                  : "pieces per event: " + std::to_string(bs.max_pieces));
   bs.shapes = settings_.shapes;
 
   f.job = std::make_shared<BreakJob>();
@@ -855,13 +845,15 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   return true;
 }
 
-// At the insertion step: waits for the pipeline, then reports a body that held or starts the swap.
+// At the insertion step: waits for the pipeline; reports a body that held, or keeps the result
+// of one that broke for its swap (this step, or a later one if the insertion budget is spent).
 FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   const auto tw = std::chrono::steady_clock::now();
   f.job->wait();
   f.event.ms.wait = detail::elapsed_ms(tw);
   report_.wait_ms += f.event.ms.wait;
-  BreakOutput& out = *f.job->result;
+  BreakOutput out = std::move(*f.job->result);
+  f.job.reset();
   f.finished = true;
   auto found = bodies_.find(f.body);
   if (found == bodies_.end() || !world_.body_state(f.body)) return;  // removed meanwhile
@@ -876,59 +868,66 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
     report_.errors.push_back(out.broken.error().message);
     return;
   }
-  const BrokenBody& broken = *out.broken.value();
-  if (!broken.budget.empty()) report_.budgets.push_back(broken.budget);
-  if (!broken.broken) {
+  std::shared_ptr<BrokenBody> broken = std::move(out.broken.value());
+  if (!broken->budget.empty()) report_.budgets.push_back(broken->budget);
+  if (!broken->broken) {
     if (out.prepared) {  // keep the piece's preparation for its next impact
       report_preparation(attach(b, out.prepared), report_.budgets, report_.errors);
       b.lazy_mesh.reset();
     }
-    report_.unbroken.push_back({f.body, f.event.speed_change, broken.strain_energy, broken.reason});
+    report_.unbroken.push_back({f.body, f.event.speed_change, broken->strain_energy, broken->reason});
     return;
   }
+  b.breaking = true;  // until its swap
   f.finished = false;
-  start_swap(f, out);
+  f.event.ms.prepare = out.prepare_ms;
+  f.event.ms.pipeline = out.prepare_ms + broken->ms.total;
+  const DebrisSettings& policy = settings_.debris;
+  for (const Piece<double>& piece : broken->result.pieces)
+    f.bodies += !(detail::node_extent(piece.mesh) < policy.dust_size && policy.dust == DustPolicy::Remove);
+  f.broken = std::move(broken);
 }
 
-// The parent leaves bodies_; each piece gets its world pose and velocity from the parent's
-// state now (its rigid motion since the impact) plus its tau velocity change (SPEC §7), and
-// waits for its body (the first ones are created in this same update()).
-FRACTURE_INLINE void FractureSystem::start_swap(InFlight& f, BreakOutput& out) {
+// Swaps the parent for its pieces in one World call. Each piece starts from the parent's pose and
+// rigid motion now (its motion since the impact) plus its tau velocity change (SPEC §7).
+FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   using Vec3 = Eigen::Vector3d;
+  const auto ts = std::chrono::steady_clock::now();
   auto found = bodies_.find(f.body);
   const BodyState state = *world_.body_state(f.body);
-  std::shared_ptr<BrokenBody> broken = out.broken.value();
-  const FractureResult<double>& r = broken->result;
+  BrokenBody& broken = *f.broken;
+  const FractureResult<double>& r = broken.result;
   FractureEvent& event = f.event;
-  event.strain_energy_uncapped = broken->strain_energy_uncapped;
-  event.strain_energy = broken->strain_energy;
-  event.contact_time = broken->contact_time;
+  event.strain_energy_uncapped = broken.strain_energy_uncapped;
+  event.strain_energy = broken.strain_energy;
+  event.contact_time = broken.contact_time;
   event.fracture_energy = r.fracture_energy;
   event.points = r.points;
   event.points_budget_reached = r.points_budget_reached;
-  event.hash = broken->hash;
-  event.ms.prepare = out.prepare_ms;
-  event.ms.load = broken->ms.load;
-  event.ms.solve = broken->ms.solve;
-  event.ms.points = broken->ms.points;
-  event.ms.split = broken->ms.split;
-  event.ms.pieces = broken->ms.pieces;
-  event.ms.velocity = broken->ms.velocity;
-  event.ms.shapes = broken->ms.shapes;
-  event.ms.pipeline = out.prepare_ms + broken->ms.total;
+  event.hash = broken.hash;
+  event.ms.load = broken.ms.load;
+  event.ms.solve = broken.ms.solve;
+  event.ms.points = broken.ms.points;
+  event.ms.split = broken.ms.split;
+  event.ms.pieces = broken.ms.pieces;
+  event.ms.velocity = broken.ms.velocity;
+  event.ms.shapes = broken.ms.shapes;
 
-  f.parent = std::move(found->second);
+  const Breakable parent = std::move(found->second);
   bodies_.erase(found);
-  prepared_tets_ -= f.parent.tets;
-  f.swapped = true;
+  prepared_tets_ -= parent.tets;
   // A piece that breaks again gives its pieces its own group: they then also ignore the siblings
   // of their parent that they overlap at creation, instead of being pushed out of them.
-  const std::uint64_t group = f.parent.group != 0 ? f.parent.group : ++groups_;
-  const Eigen::Matrix3d R = f.parent.frame.rest_to_world(state);
+  const std::uint64_t group = parent.group != 0 ? parent.group : ++groups_;
+  const Eigen::Matrix3d R = parent.frame.rest_to_world(state);
   const DebrisSettings& policy = settings_.debris;
+  std::vector<RigidBodyDesc> descs;
+  std::vector<size_t> index;  // piece of each desc
+  std::vector<double> sizes;
+  descs.reserve(static_cast<size_t>(f.bodies));
   for (size_t i = 0; i < r.pieces.size(); ++i) {
-    PieceShape& shape = broken->shapes[i];
-    const Vec3 offset = R * (shape.center - f.parent.frame.center);
+    PieceShape& shape = broken.shapes[i];
+    const Vec3 offset = R * (shape.center - parent.frame.center);
     const Vec3 dv = r.linear_velocity[i] - (f.motion.linear_velocity + f.motion.angular_velocity.cross(shape.center - f.motion.center));
     const Vec3 dw = r.angular_velocity[i] - f.motion.angular_velocity;
     PieceBody pb;
@@ -939,18 +938,15 @@ FRACTURE_INLINE void FractureSystem::start_swap(InFlight& f, BreakOutput& out) {
     pb.body_from_rest.translation() = -shape.axes.transpose() * shape.center;
     const double size = detail::node_extent(r.pieces[i].mesh);
     const bool dust = size < policy.dust_size;
-    if (dust && policy.dust == DustPolicy::Remove) {
-      pb.dust = true;
+    pb.dust = dust && policy.dust == DustPolicy::Remove;
+    pb.breakable = !dust && parent.depth + 1 < settings_.max_depth && size >= settings_.min_breakable_size;
+    event.pieces.push_back(pb);
+    if (pb.dust) {
       ++event.dust_pieces;
       event.dust_mass += pb.mass;
-      event.pieces.push_back(pb);
       continue;
     }
-    WaitingPiece w;
-    w.index = i;
-    w.size = size;
-    w.breakable = f.parent.depth + 1 < settings_.max_depth && size >= settings_.min_breakable_size;
-    RigidBodyDesc& d = w.desc;
+    RigidBodyDesc d;
     if (dust) {
       d.hulls.push_back(detail::bounding_box_hull(shape));
     } else {
@@ -963,88 +959,50 @@ FRACTURE_INLINE void FractureSystem::start_swap(InFlight& f, BreakOutput& out) {
     d.orientation = Eigen::Quaterniond(R * shape.axes).normalized();
     d.linear_velocity = pb.linear_velocity;
     d.angular_velocity = pb.angular_velocity;
-    d.friction = f.parent.friction;
-    d.restitution = f.parent.restitution;
+    d.friction = parent.friction;
+    d.restitution = parent.restitution;
     d.sibling_group = group;
     d.small_debris = policy.small_size > 0 && size < policy.small_size;
-    event.pieces.push_back(pb);
-    f.waiting.push_back(std::move(w));
+    descs.push_back(std::move(d));
+    index.push_back(i);
+    sizes.push_back(size);
   }
-  f.broken = std::move(broken);
-  event.result = std::shared_ptr<const FractureResult<double>>(f.broken, &f.broken->result);
-}
-
-// Creates the bodies of f's waiting pieces while the step's insertion budget lasts (the parent
-// goes in the same call as the first of them). False when the budget ran out.
-FRACTURE_INLINE bool FractureSystem::insert_waiting(InFlight& f, std::chrono::steady_clock::time_point t0, int& inserted) {
-  const auto ts = std::chrono::steady_clock::now();
-  // With a time budget, bodies are created a few at a time so the clock is read between them.
-  constexpr size_t kTimedChunk = 8;
-  bool budget_left = true;
-  std::vector<RigidBodyDesc> descs;
-  std::vector<BodyId> ids;
-  while (!f.waiting.empty()) {
-    size_t n = f.waiting.size();
-    if (settings_.max_inserts_per_step > 0) n = std::min<size_t>(n, static_cast<size_t>(std::max(0, settings_.max_inserts_per_step - inserted)));
-    if (settings_.max_insert_ms_per_step > 0) {
-      if (detail::elapsed_ms(t0) >= settings_.max_insert_ms_per_step) n = 0;
-      n = std::min(n, kTimedChunk);
-    }
-    if (n == 0) {
-      budget_left = false;
-      break;
-    }
-    make_room(static_cast<int>(n));
-    descs.clear();
-    for (size_t k = 0; k < n; ++k) descs.push_back(std::move(f.waiting[k].desc));
-    ids.assign(n, BodyId{});
-    world_.create_bodies(descs.data(), n, f.parent_in_world ? f.body : BodyId{}, ids.data());
-    f.parent_in_world = false;
-    for (size_t k = 0; k < n; ++k) {
-      const WaitingPiece& w = f.waiting[k];
-      PieceBody& pb = f.event.pieces[w.index];
-      pb.linear_velocity = descs[k].linear_velocity;  // it may have waited, moving ballistically
-      pb.angular_velocity = descs[k].angular_velocity;
-      if (!ids[k].valid()) {
-        report_.errors.push_back("the World refused piece " + std::to_string(w.index) + " of a fracture event");
-        continue;
-      }
-      pb.id = ids[k];
-      pb.breakable = w.breakable;
-      debris_.add(ids[k], steps_, w.size);
-      f.event.collision_parts += static_cast<int>(descs[k].hulls.size() + descs[k].parts.size());
-      if (!w.breakable) continue;
-      Breakable child;
-      child.lazy_mesh = std::shared_ptr<const TetMesh<double>>(f.broken, &f.broken->result.pieces[w.index].mesh);
-      child.material = f.parent.material;
-      child.fracture = f.parent.fracture;
-      const PieceShape& shape = f.broken->shapes[w.index];
-      child.frame.center = shape.center;
-      child.frame.axes = shape.axes;
-      child.frame.moments = shape.moments;
-      child.depth = f.parent.depth + 1;
-      child.friction = f.parent.friction;
-      child.restitution = f.parent.restitution;
-      child.group = descs[k].sibling_group;
-      bodies_[ids[k]] = std::move(child);
-    }
-    inserted += static_cast<int>(n);
-    f.waiting.erase(f.waiting.begin(), f.waiting.begin() + static_cast<long>(n));
-  }
-  if (f.parent_in_world) {  // every piece is dust, or none could enter this step
-    world_.destroy_body(f.body);
-    f.parent_in_world = false;
-  }
+  make_room(static_cast<int>(descs.size()));
+  std::vector<BodyId> ids(descs.size());
+  world_.create_bodies(descs.data(), descs.size(), f.body, ids.data());
   debris_.erase(f.body);
-  const double ms = detail::elapsed_ms(ts);
-  f.event.ms.world += ms;
-  report_.insert_ms += ms;
-  return budget_left;
-}
-
-FRACTURE_INLINE void FractureSystem::advance_waiting(InFlight& f, double dt) {
-  const Eigen::Vector3d g = world_.gravity();
-  for (WaitingPiece& w : f.waiting) detail::advance_ballistic(w.desc, g, dt);
+  for (size_t k = 0; k < descs.size(); ++k) {
+    PieceBody& pb = event.pieces[index[k]];
+    if (!ids[k].valid()) {
+      report_.errors.push_back("the World refused piece " + std::to_string(index[k]) + " of a fracture event");
+      pb.breakable = false;
+      continue;
+    }
+    pb.id = ids[k];
+    debris_.add(ids[k], steps_, sizes[k]);
+    event.collision_parts += static_cast<int>(descs[k].hulls.size() + descs[k].parts.size());
+    if (!pb.breakable) continue;
+    const PieceShape& shape = broken.shapes[index[k]];
+    Breakable child;
+    child.lazy_mesh = std::shared_ptr<const TetMesh<double>>(f.broken, &broken.result.pieces[index[k]].mesh);
+    child.material = parent.material;
+    child.fracture = parent.fracture;
+    child.frame.center = shape.center;
+    child.frame.axes = shape.axes;
+    child.frame.moments = shape.moments;
+    child.depth = parent.depth + 1;
+    child.friction = parent.friction;
+    child.restitution = parent.restitution;
+    child.group = group;
+    bodies_[ids[k]] = std::move(child);
+  }
+  event.result = std::shared_ptr<const FractureResult<double>>(f.broken, &broken.result);
+  event.latency_steps = static_cast<int>(steps_ - f.decided_step);
+  event.ms.world = detail::elapsed_ms(ts);
+  event.ms.total = event.ms.pipeline + event.ms.world;
+  report_.insert_ms += event.ms.world;
+  report_.events.push_back(std::move(event));
+  f.finished = true;
 }
 
 // Removes the oldest (then smallest) debris so that `count` more pieces fit under max_debris.
@@ -1102,31 +1060,25 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
       }
       if (decide(c)) ++decided;
     }
-    // Impacts due now, then pieces still waiting, in decision order; one insertion budget.
-    const double dt = world_.step_size();
+    // Impacts due now, in decision order. The insertion budget defers whole swaps (never part of
+    // one: siblings created in different steps would not ignore each other); the first swap of a
+    // step always goes ahead.
     int inserted = 0;
-    bool budget_left = true;  // reported when an insertion budget deferred pieces
     for (InFlight& f : in_flight_) {
-      if (f.swapped) {
-        advance_waiting(f, dt);
-      } else if (f.insert_step <= steps_) {
-        settle(f);
-        if (f.finished) continue;
-      } else {
+      if (!f.broken && f.insert_step <= steps_) settle(f);
+      if (f.finished || !f.broken) continue;
+      const bool over_count = settings_.max_inserts_per_step > 0 && inserted + f.bodies > settings_.max_inserts_per_step;
+      const bool over_time = settings_.max_insert_ms_per_step > 0 && detail::elapsed_ms(t0) >= settings_.max_insert_ms_per_step;
+      if (inserted > 0 && (over_count || over_time)) {
+        report_.deferred_pieces += f.bodies;
         continue;
       }
-      budget_left = insert_waiting(f, t0, inserted) && budget_left;
-      if (f.waiting.empty()) {
-        f.finished = true;
-        f.event.latency_steps = static_cast<int>(steps_ - f.decided_step);
-        f.event.ms.total = f.event.ms.pipeline + f.event.ms.world;
-        report_.events.push_back(std::move(f.event));
-      }
+      swap(f);
+      inserted += f.bodies;
     }
     in_flight_.erase(std::remove_if(in_flight_.begin(), in_flight_.end(), [](const InFlight& f) { return f.finished; }), in_flight_.end());
     report_.in_flight = static_cast<int>(in_flight_.size());
-    for (const InFlight& f : in_flight_) report_.deferred_pieces += static_cast<int>(f.waiting.size());
-    if (!budget_left)
+    if (report_.deferred_pieces > 0)
       report_.budgets.push_back("insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
                                 (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")");
     apply_debris_policy();
