@@ -8,6 +8,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 runs=${1:-5}
 build=${2:-$(dirname "$here")/build}
 out="$here/results/frame_budget.txt"
+mkdir -p "$here/results"
 lines=$(mktemp)
 for ((k = 1; k <= runs; ++k)); do
   for engine in bullet ode; do

@@ -4,6 +4,7 @@
 #   plot_accuracy.py  speed against accuracy, energy against resolution, pieces against resolution (accuracy*.csv)
 #   plot_fracture.py  fracture time per phase against pieces, naive-loop and voro++ ratios (fracture_event.csv)
 #   plot_failures.py  where naive methods fail (failure_*.csv), when that script is present
+#   plot_rain.py      frame cost against live debris, per debris policy (rain_steps.csv)
 #
 #   bash bench/plot_all.sh                      # charts only, from the CSVs already in bench/results
 #   bash bench/plot_all.sh --rerun              # re-run the benchmarks first (Release build in ./build)
@@ -15,6 +16,8 @@
 #   OPENBLAS_NUM_THREADS=1 bench_accuracy --hertz --prefix bench/results/accuracy   (~12 min on 2 shared cores)
 #   bench_fracture --runs 5 --csv bench/results/fracture_event.csv  (a few minutes: the naive loop)
 #   bench_failures --out bench/results                              (when built)
+#   bench_rain --engine both --repeat 3 --csv bench/results/rain.csv --steps-csv bench/results/rain_steps.csv (~4 min, paced)
+#   bash bench/frame_budget.sh 5                                     (the default drop's frame figures, ~1 min)
 #   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
 #     3 seeds each, both engines, first fracture only (73 s on 2 shared cores, 2026-12-18)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
@@ -48,7 +51,7 @@ mkdir -p "$results" "$charts"
 
 if [[ $rerun == 1 ]]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFRACTURE_BUILD_BENCH=ON >/dev/null
-  targets=(bench_accuracy bench_fracture drop_benchmark)
+  targets=(bench_accuracy bench_fracture bench_rain drop_benchmark)
   grep -q 'bench_failures' "$root/bench/failures/CMakeLists.txt" 2>/dev/null && targets+=(bench_failures)
   for t in "${targets[@]}"; do
     cmake --build "$build" --target "$t" --parallel 2 || echo "plot_all.sh: could not build $t; its charts use the CSVs already there" >&2
@@ -71,6 +74,10 @@ if [[ $rerun == 1 ]]; then
     echo "== bench_failures"
     "$failures" --out "$results"
   fi
+  if [[ -x "$bin/bench_rain" ]]; then
+    echo "== bench_rain"
+    "$bin/bench_rain" --engine both --repeat 3 --csv "$results/rain.csv" --steps-csv "$results/rain_steps.csv" | tee "$results/rain.txt"
+  fi
   drop=$(find "$build" -name drop_benchmark -type f -perm -u+x 2>/dev/null | head -1)
   if [[ -n "$drop" ]]; then
     echo "== drop_benchmark sweeps (both engines, first fracture only)"
@@ -81,6 +88,8 @@ if [[ $rerun == 1 ]]; then
       "$drop" --sweep toughness --from 8 --to 2000 --steps 8 --height "$h" "${common[@]}" \
         --csv "$results/drop_toughness_${h}m.csv" > "$results/drop_toughness_${h}m.txt"
     done
+    echo "== the default drop's frame budget"
+    bash "$here/frame_budget.sh" 5 "$build"
   fi
 fi
 
@@ -92,6 +101,7 @@ run() {
 run "$here/plot_drops.py" "$results" "$charts"
 run "$here/plot_accuracy.py" "$results" "$charts"
 run "$here/plot_fracture.py" "$results" "$charts"
+if [[ -f "$results/rain_steps.csv" ]]; then run "$here/plot_rain.py" "$results" "$charts"; fi
 if [[ -f "$here/plot_failures.py" ]]; then
   if compgen -G "$results/failure_*.csv" >/dev/null; then
     run "$here/plot_failures.py" --results "$results" --charts "$charts"
