@@ -54,7 +54,7 @@ struct BodyState {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();          ///< (rad/s)
   double mass = std::numeric_limits<double>::infinity();               ///< (kg); infinity: static or kinematic
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();         ///< about the centre of mass, body axes (kg m^2)
-  bool asleep = false;  ///< the engine has deactivated the body (it rests; Bullet: !isActive(), ODE: disabled)
+  bool asleep = false;  ///< the engine has deactivated the body (it rests; Bullet: !isActive(), true for static bodies; ODE: disabled)
 };
 
 /// Kinetic energy of a body (J): m|v|^2/2 + w·I w/2; 0 for static or kinematic bodies.
@@ -71,8 +71,9 @@ struct RigidBodyDesc {
   /// collision surface is the hull itself.
   std::vector<std::vector<Eigen::Vector3d>> parts;
   /// Ready hulls, body frame, each shrunk by World::collision_margin() (see convex_hull.hpp): the
-  /// adapter builds one engine shape per hull as given, without computing a hull. When both are
-  /// given the body has all of them.
+  /// adapter builds one engine shape per hull as given, without computing a hull (it may refuse a
+  /// hull with clockwise or zero-area faces or an open surface). When both are given the body has
+  /// all of them.
   std::vector<ConvexHull> hulls;
   double mass = 0;                                                  ///< (kg) > 0
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();      ///< about the centre of mass, body axes (kg m^2), each > 0
@@ -118,8 +119,9 @@ class World {
   /// Removes a body the adapter created; ignores invalid or stale ids.
   virtual void destroy_body(BodyId id) = 0;
   /// Removes `remove` (when valid) and creates count bodies in one call; out[i] receives the id of
-  /// descs[i] (invalid when refused). Adapters use the engine's batch path where it has one; the
-  /// default destroys, then creates one by one.
+  /// descs[i] (invalid when refused). Adapters use the engine's batch path where it has one
+  /// (neither Bullet 3.24 nor ODE 0.16 has one: both adapters loop after one removal); the default
+  /// destroys, then creates one by one.
   virtual void create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) {
     destroy_body(remove);
     for (std::size_t i = 0; i < count; ++i) out[i] = create_body(descs[i]);
