@@ -53,6 +53,7 @@ DropResult run_drop(const DropConfig& c) {
   settings.max_pieces_per_event = c.max_pieces;
   settings.max_tets_per_body = std::max(c.tets, settings.max_tets_per_body);
   settings.worker_threads = c.threads;
+  settings.executor = c.executor;
   settings.mesher = [](const fracture::TriMesh<double>& s, int target) {
     fracture::TetrahedralizeSettings t;
     t.target_tets = target;

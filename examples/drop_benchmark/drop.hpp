@@ -41,6 +41,7 @@ struct DropConfig {
   int tets = 10000;            ///< target tets of the body
   int max_pieces = 256;        ///< points (pieces) per event
   int threads = -1;            ///< FractureSystemSettings::worker_threads (-1: one per hardware thread; 0: synchronous)
+  fracture::Executor* executor = nullptr;  ///< FractureSystemSettings::executor (an engine's job system; overrides threads)
   /// Step at the engine's rate (sleep until each step's wall-clock time, as a game's frame loop
   /// does) instead of as fast as possible: the workers then have the time a game gives them.
   bool pace = false;

@@ -3,7 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstdlib>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <set>
 
 #include "drop.hpp"
@@ -173,6 +177,41 @@ TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 w
     CHECK(r.events == synchronous.events);
     CHECK(r.pieces == synchronous.pieces);
   }
+  // An engine's own job system in place of the system's pool: here one that runs each task on a
+  // thread of its own (std::thread, detached, joined through a counter), in no particular order.
+  struct ThreadPerTask final : fracture::Executor {
+    std::mutex mutex;
+    std::condition_variable idle;
+    int running = 0;
+    ~ThreadPerTask() override {
+      std::unique_lock<std::mutex> lock(mutex);
+      idle.wait(lock, [this] { return running == 0; });
+    }
+    void submit(std::function<void()> task) override {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++running;
+      }
+      std::thread([this, task = std::move(task)] {
+        task();
+        std::lock_guard<std::mutex> lock(mutex);
+        if (--running == 0) idle.notify_all();
+      }).detach();
+    }
+    int concurrency() const override { return 3; }
+  } jobs;
+  drop::DropConfig c = glass_drop(engine, 6.0, seed);
+  c.executor = &jobs;
+  c.seconds = 2.5;
+  c.max_pieces = 8;
+  c.tune = [](fracture::FractureSystemSettings& s) {
+    s.max_depth = 3;
+    s.min_breakable_size = 0.05;
+  };
+  const drop::DropResult own = drop::run_drop(c);
+  REQUIRE(own.error.empty());
+  INFO("the engine's executor: " << own.events << " events, hash " << own.hash);
+  CHECK(own.hash == synchronous.hash);
 }
 
 TEST_CASE("Conformance: a large piece breaks again when it hits hard", "[conformance]") {
