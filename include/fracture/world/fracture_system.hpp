@@ -892,7 +892,10 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   using Vec3 = Eigen::Vector3d;
   const auto ts = std::chrono::steady_clock::now();
   auto found = bodies_.find(f.body);
-  const BodyState state = *world_.body_state(f.body);
+  const std::optional<BodyState> now = world_.body_state(f.body);
+  f.finished = true;
+  if (found == bodies_.end() || !now) return;  // removed while its swap was deferred
+  const BodyState& state = *now;
   BrokenBody& broken = *f.broken;
   const FractureResult<double>& r = broken.result;
   FractureEvent& event = f.event;
@@ -1000,7 +1003,6 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   event.ms.total = event.ms.pipeline + event.ms.world;
   report_.insert_ms += event.ms.world;
   report_.events.push_back(std::move(event));
-  f.finished = true;
 }
 
 // Removes the oldest (then smallest) debris so that `count` more pieces fit under max_debris.
