@@ -19,12 +19,9 @@
 
 #include "common/json_line.hpp"
 #include "fracture/bullet/convex_shape.hpp"
-#include "fracture/energy/strain_energy.hpp"
-#include "fracture/fem/impact_load.hpp"
+#include "fracture/break_body.hpp"
 #include "fracture/fem/material.hpp"
 #include "fracture/fem/prepared_body.hpp"
-#include "fracture/fem/quasi_static_solve.hpp"
-#include "fracture/fracture_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/pieces/collision_hull.hpp"
@@ -122,30 +119,31 @@ std::vector<std::vector<Vec3>> piece_clouds(const std::string& mesh_path, int te
   // A drop onto the ground at 6 m/s: one contact at the lowest node, impulse m v (as bench_fracture).
   int lowest = 0;
   body.mesh.nodes.col(2).minCoeff(&lowest);
-  fracture::ImpactInput impact;
+  fracture::BreakInput in;
   fracture::Contact contact;
   contact.point = body.mesh.nodes.row(lowest).transpose();
   contact.normal = Vec3(0, 0, 1);
   contact.impulse = Vec3(0, 0, body.mass.mass * 6.0);
-  impact.contacts.push_back(contact);
-  impact.body_velocity = Vec3(0, 0, -6.0);
-  auto load = fracture::make_impact_load(body, impact);
-  auto solution = fracture::solve_impact(body, load->load);
-  const auto energy = fracture::strain_energy(body, solution.value()).value();
-  fracture::RigidMotion<double> motion;
-  motion.center = body.mass.center;
-  fracture::FractureSettings settings;
-  settings.max_points = 4 * target + 64;
-  settings.min_piece_volume_fraction = 1e-6;
-  settings.tensile_strength = 0;  // energy alone decides (bench_fracture does the same)
+  in.impact.contacts.push_back(contact);
+  in.impact.body_velocity = Vec3(0, 0, -6.0);
+  in.motion.center = body.mass.center;
+  fracture::BreakSettings settings;
+  settings.cap_energy = false;         // as bench_fracture: the energy of the solve
+  settings.collision_shapes = false;   // the hulls are what this benchmark times, below
+  settings.fracture.max_points = 4 * target + 64;
+  settings.fracture.min_piece_volume_fraction = 1e-6;
+  settings.fracture.tensile_strength = 0;  // energy alone decides (bench_fracture does the same)
+  fracture::BreakScratch scratch;
   double lo_g = 1e-3, hi_g = 1e4;  // toughness for about `target` pieces: bisection on log Gc
   fracture::FractureResult<double> r;
   for (int it = 0; it < 40; ++it) {
-    settings.toughness = std::sqrt(lo_g * hi_g);
-    r = fracture::fracture_body(body.mesh, energy, glass, motion, settings).value();
+    settings.fracture.toughness = std::sqrt(lo_g * hi_g);
+    auto broken = fracture::break_body(body, in, settings, scratch);
+    if (!broken) throw std::runtime_error(broken.error().message);
+    r = std::move(broken->result);
     const double n = static_cast<double>(r.pieces.size());
     if (std::abs(n / target - 1) < 0.1) break;
-    (n > target ? lo_g : hi_g) = settings.toughness;
+    (n > target ? lo_g : hi_g) = settings.fracture.toughness;
   }
   *pieces_out = static_cast<int>(r.pieces.size());
   std::vector<std::vector<Vec3>> clouds;
