@@ -57,17 +57,14 @@ class DebrisTable {
   void erase(BodyId id) { entries_.erase(id); }
   bool contains(BodyId id) const { return entries_.count(id) != 0; }
   int size() const { return static_cast<int>(entries_.size()); }
-  const std::map<BodyId, Entry>& entries() const { return entries_; }
 
   /// Advances rest clocks by dt (s) from the world's states and returns, in id order, the pieces
-  /// the policy removes now (at rest too long, or too old). Pieces gone from the world are only
-  /// forgotten; `gone` receives them.
-  std::vector<BodyId> expire(const World& world, const DebrisSettings& policy, long long step, double dt, std::vector<BodyId>& gone) {
+  /// the policy removes now (at rest too long, or too old). Pieces gone from the world are forgotten.
+  std::vector<BodyId> expire(const World& world, const DebrisSettings& policy, long long step, double dt) {
     std::vector<BodyId> out;
     for (auto it = entries_.begin(); it != entries_.end();) {
       const std::optional<BodyState> s = world.body_state(it->first);
       if (!s) {
-        gone.push_back(it->first);
         it = entries_.erase(it);
         continue;
       }

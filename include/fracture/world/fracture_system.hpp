@@ -277,6 +277,8 @@ class FractureSystem {
   void apply_debris_policy();
   void remove_debris(BodyId id);
   std::optional<Material> material_of(BodyId id) const;
+  // A piece of this size (bounding-box diagonal, m) is dust the policy keeps out of the engine.
+  bool removed_as_dust(double size) const { return size < settings_.debris.dust_size && settings_.debris.dust == DustPolicy::Remove; }
 
   World& world_;
   FractureSystemSettings settings_;
@@ -880,9 +882,7 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   f.finished = false;
   f.event.ms.prepare = out.prepare_ms;
   f.event.ms.pipeline = out.prepare_ms + broken->ms.total;
-  const DebrisSettings& policy = settings_.debris;
-  for (const Piece<double>& piece : broken->result.pieces)
-    f.bodies += !(detail::node_extent(piece.mesh) < policy.dust_size && policy.dust == DustPolicy::Remove);
+  for (const Piece<double>& piece : broken->result.pieces) f.bodies += !removed_as_dust(detail::node_extent(piece.mesh));
   f.broken = std::move(broken);
 }
 
@@ -939,7 +939,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
     pb.body_from_rest.translation() = -shape.axes.transpose() * shape.center;
     const double size = detail::node_extent(r.pieces[i].mesh);
     const bool dust = size < policy.dust_size;
-    pb.dust = dust && policy.dust == DustPolicy::Remove;
+    pb.dust = removed_as_dust(size);
     pb.breakable = !dust && parent.depth + 1 < settings_.max_depth && size >= settings_.min_breakable_size;
     event.pieces.push_back(pb);
     if (pb.dust) {
@@ -1033,8 +1033,7 @@ FRACTURE_INLINE void FractureSystem::remove_debris(BodyId id) {
 }
 
 FRACTURE_INLINE void FractureSystem::apply_debris_policy() {
-  std::vector<BodyId> gone;
-  const std::vector<BodyId> expired = debris_.expire(world_, settings_.debris, steps_, world_.step_size(), gone);
+  const std::vector<BodyId> expired = debris_.expire(world_, settings_.debris, steps_, world_.step_size());
   for (BodyId id : expired) {
     auto b = bodies_.find(id);
     if (b == bodies_.end() || !b->second.breaking) remove_debris(id);
