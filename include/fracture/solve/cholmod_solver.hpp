@@ -7,6 +7,7 @@
 #include <Eigen/CholmodSupport>
 #include <memory>
 
+#include "fracture/solve/blas_threads.hpp"
 #include "fracture/solve/linear_solver.hpp"
 
 namespace fracture {
@@ -14,7 +15,7 @@ namespace fracture {
 /// Supernodal LL^T (CHOLMOD; BLAS-3 kernels: link OpenBLAS for its speed, see DEPENDENCIES.md).
 class CholmodSolver final : public LinearSolver<double> {
  public:
-  CholmodSolver() : llt_(std::make_unique<Llt>()) {}
+  CholmodSolver() : llt_(std::make_unique<Llt>()) { detail::use_one_blas_thread(); }
 
   Status analyze(const SparseMatrix& lower) override {
     matrix_ = nullptr;
