@@ -184,6 +184,9 @@ struct RainRun {
   std::vector<fracture::FractureTimings> events;
   int events_depth1 = 0, pieces_created = 0, skipped_by_budget = 0, unbroken = 0;
   int bodies_end = 0, debris_end = 0, max_contacts = 0;
+  double max_piece_speed = 0;    // fastest piece at insertion (m/s, world)
+  double max_speed_ratio = 0;    // the largest (fastest piece of an event) / (its impact's speed change)
+  double dissipated = 0;         // E_S - E_F the pieces did not receive, all events (J)
   std::map<std::string, int> unbroken_reasons;
   double register_ms = 0;        // registering every body (ms)
   fracture::BodyState first;     // the first body right after creation (consistency check)
@@ -271,8 +274,14 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
       r.events_depth1 += e.depth > 0;
       r.pieces_created += static_cast<int>(e.pieces.size());
       live.erase(e.parent);
-      for (const fracture::PieceBody& p : e.pieces)
+      double fastest = 0;
+      for (const fracture::PieceBody& p : e.pieces) {
         if (p.id.valid()) live.insert(p.id);
+        fastest = std::max(fastest, p.linear_velocity.norm());
+      }
+      r.max_piece_speed = std::max(r.max_piece_speed, fastest);
+      r.max_speed_ratio = std::max(r.max_speed_ratio, fastest / std::max(e.speed_change, 1e-30));
+      r.dissipated += e.dissipated_energy;
       for (int i = 0; i < 8; ++i) r.hash = (r.hash ^ ((e.hash >> (8 * i)) & 0xff)) * 1099511628211ULL;
     }
     for (const std::string& err : report.errors) std::fprintf(stderr, "  [%s] update error: %s\n", engine.c_str(), err.c_str());
@@ -376,6 +385,7 @@ struct EngineSummary {  // one engine, one repetition
   double event_median = 0, event_max = 0;
   double ph_prepare = 0, ph_load = 0, ph_solve = 0, ph_points = 0, ph_split = 0, ph_pieces = 0, ph_velocity = 0, ph_world = 0, ph_shapes = 0;
   double ph_wait = 0;
+  double max_piece_speed = 0, max_speed_ratio = 0, dissipated = 0;  // m/s, -, J
   // The frame budget: engine + update() over every step of the breakable rain (ms); the same rain
   // without a debris policy (every piece a full body, none removed).
   double p99_step = 0, max_step = 0, p99_step_off = 0, max_step_off = 0, quiet_ratio_off = 0;
@@ -427,7 +437,8 @@ const std::vector<Field>& fields() {
       {"ratio_overhead", &S::ratio_overhead, nullptr}, {"contact_events_per_quiet_step", &S::contacts_mean, nullptr},
       {"update_ms_bookkeeping_only", &S::update_bookkeeping, nullptr}, {"update_ms_unbroken_impact_steps", &S::update_analysed, nullptr},
       {"unbroken_impact_steps", &S::analysed_steps, nullptr}, {"surface_checks_ms", &S::surface_checks_ms, nullptr},
-      {"surface_hull_body_ms", &S::surface_hull_ms, nullptr}};
+      {"surface_hull_body_ms", &S::surface_hull_ms, nullptr}, {"max_piece_speed", &S::max_piece_speed, nullptr},
+      {"max_piece_speed_ratio", &S::max_speed_ratio, nullptr}, {"dissipated_energy", &S::dissipated, nullptr}};
   return f;
 }
 double value(const EngineSummary& s, const Field& f) { return f.d ? s.*(f.d) : s.*(f.i); }
@@ -620,6 +631,9 @@ int main(int argc, char** argv) {
       s.events_depth1 = b.events_depth1;
       s.pieces = b.pieces_created;
       s.debris_end = b.debris_end;
+      s.max_piece_speed = b.max_piece_speed;
+      s.max_speed_ratio = b.max_speed_ratio;
+      s.dissipated = b.dissipated;
       s.skipped = b.skipped_by_budget;
       s.unbroken = b.unbroken;
       s.max_contacts = b.max_contacts;
@@ -780,10 +794,11 @@ int main(int argc, char** argv) {
                   "%s\"%s\": {\"p99_step_ms\": %.4g, \"max_step_ms\": %.4g, \"quiet_ratio\": %.4g, \"quiet_step_ms\": %.4g, "
                   "\"rigid_step_ms\": %.4g, \"events\": %d, \"pieces\": %d, \"debris_end\": %d, \"event_ms_median\": %.4g, "
                   "\"event_ms_max\": %.4g, \"world_ms_median\": %.4g, \"wait_ms_median\": %.4g, \"no_policy\": {\"p99_step_ms\": %.4g, "
-                  "\"max_step_ms\": %.4g, \"quiet_ratio\": %.4g, \"debris_end\": %d}, \"runs\": %d}",
+                  "\"max_step_ms\": %.4g, \"quiet_ratio\": %.4g, \"debris_end\": %d}, \"max_piece_speed\": %.4g, "
+                  "\"max_piece_speed_ratio\": %.4g, \"dissipated_energy\": %.4g, \"runs\": %d}",
                   json.size() > 1 ? ", " : "", engine.c_str(), m.p99_step, m.max_step, m.ratio, m.broken, m.rigid, m.events, m.pieces, m.debris_end,
                   m.event_median, m.event_max, m.ph_world, m.ph_wait, m.p99_step_off, m.max_step_off, m.quiet_ratio_off, m.debris_end_off,
-                  static_cast<int>(by_engine[engine].runs.size()));
+                  m.max_piece_speed, m.max_speed_ratio, m.dissipated, static_cast<int>(by_engine[engine].runs.size()));
     json += buffer;
   }
   std::printf("%s}\n", json.c_str());

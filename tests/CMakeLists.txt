@@ -87,6 +87,7 @@ if(TARGET fracture::openvdb)
   fracture_add_test_executable(fracture_tests_pipeline
     fracture/test_fracture_pipeline.cpp
     fracture/test_break_body.cpp
+    fracture/test_local_energy_limit.cpp
   )
   target_link_libraries(fracture_tests_pipeline PRIVATE fracture::openvdb)
   if(TARGET fracture::cholmod)
@@ -195,7 +196,11 @@ add_subdirectory(stability)
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
 # other pieces.
-set(FRACTURE_REFERENCE_HASH a9a8d9952186f4e7)
+# Re-pinned 2026-12-22: pieces held to the energy released in them (PieceSpeeds::LocalEnergy, the
+# default) change their velocities; with one tau for all (--piece-speeds global) the drop is the
+# scene pinned before, a9a8d9952186f4e7 (drop:reference_hash_global_share).
+set(FRACTURE_REFERENCE_HASH 248389767ed47320)
+set(FRACTURE_REFERENCE_HASH_GLOBAL_SHARE a9a8d9952186f4e7)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
@@ -203,6 +208,11 @@ if(TARGET drop_benchmark)
     set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
   drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
+  drop_test(reference_hash_global_share 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_GLOBAL_SHARE}\"" --piece-speeds global)
+  # CHOLMOD's BLAS runs on one thread whatever OPENBLAS_NUM_THREADS says (solve/blas_threads.hpp):
+  # before, two BLAS threads gave other pieces.
+  drop_test(reference_hash_blas_threads 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
+  set_tests_properties(drop:reference_hash_blas_threads PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=2")
   drop_test(gentle_drop 0 "\"fractured\": false.*\"pieces\": 1," --height 0.02 --seconds 1 --tets 2000)
   drop_test(unknown_material 2 "\"error\": \"unknown material 'cheese'" --material cheese)
   drop_test(open_mesh 2 "\"error\": \".*stanford-bunny.obj.* is open" --mesh ${FRACTURE_TEST_DATA_DIR}/stanford-bunny.obj)

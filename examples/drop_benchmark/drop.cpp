@@ -69,6 +69,7 @@ DropResult run_drop(const DropConfig& c) {
   desc.fracture.toughness = c.toughness;
   desc.fracture.seed = c.seed;
   desc.fracture.max_points = c.max_pieces;
+  desc.fracture.speeds = c.speeds;
   desc.target_tets = c.tets;
   desc.orientation = c.orientation.normalized();
   const Eigen::VectorXd z = (surface.vertices * desc.orientation.toRotationMatrix().transpose()).col(2);
@@ -144,6 +145,11 @@ DropResult run_drop(const DropConfig& c) {
         const double allowed = fracture::kinetic_energy(before.at(e.parent)) + e.strain_energy - e.fracture_energy;
         r.max_swap_energy_excess = std::max(r.max_swap_energy_excess, (pieces_ke - allowed) / std::max(allowed, 1e-30));
       }
+      for (const auto& p : e.pieces) {
+        r.max_piece_speed = std::max(r.max_piece_speed, p.linear_velocity.norm());
+        r.piece_speeds.push_back({static_cast<double>(r.events + 1), p.mass, p.linear_velocity.norm()});
+      }
+      r.dissipated_energy += e.dissipated_energy;
       if (r.events++ == 0) {
         r.strain_energy = e.strain_energy;
         r.fracture_energy = e.fracture_energy;

@@ -3,6 +3,7 @@
 // FractureSystem breaks it; what happened, measured.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -40,6 +41,7 @@ struct DropConfig {
   double seconds = 2;          ///< simulated time after the release (s)
   int tets = 10000;            ///< target tets of the body
   int max_pieces = 256;        ///< points (pieces) per event
+  fracture::PieceSpeeds speeds = fracture::PieceSpeeds::LocalEnergy;  ///< how the pieces share E_S - E_F
   int threads = -1;            ///< FractureSystemSettings::worker_threads (-1: one per hardware thread; 0: synchronous)
   fracture::Executor* executor = nullptr;  ///< FractureSystemSettings::executor (an engine's job system; overrides threads)
   /// Step at the engine's rate (sleep until each step's wall-clock time, as a game's frame loop
@@ -67,6 +69,9 @@ struct DropResult {
   /// Largest (pieces' kinetic energy just after a swap - the parent's just before - (E_S - E_F)) /
   /// (the parent's + E_S - E_F) over the events: <= 0 up to rounding (SPEC §7; dust leaves the world).
   double max_swap_energy_excess = -1;
+  double max_piece_speed = 0;     ///< fastest piece at its insertion, any event, world frame (m/s)
+  std::vector<std::array<double, 3>> piece_speeds;  ///< every piece: event (from 1), mass (kg), speed at insertion (m/s)
+  double dissipated_energy = 0;   ///< sum over events of E_S - E_F the pieces did not receive (J; PieceSpeeds::LocalEnergy)
   double max_energy_ratio = 0;    ///< see README: kinetic energy against what fracture gave plus potential energy lost
   int collision_parts = 0;        ///< convex hulls of all pieces created
   double prepare_ms = 0;          ///< meshing and factorization of the body (ms)

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", c.seconds, "Simulated time (s)");
   app.add_option("--tets", c.tets, "Target number of tets of the body");
   app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
+  std::string speeds = "local";
+  app.add_option("--piece-speeds", speeds, "How pieces share E_S - E_F: local (each the energy released in it, the default) or global (one tau, SPEC §7)")
+      ->check(CLI::IsMember({"local", "global"}));
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;
   app.add_flag("--no-pace", no_pace, "Step as fast as possible instead of at the engine's rate (a single drop paces by default; sweeps never)");
@@ -63,6 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", sweep.repeat, "Seeds per point (seed, seed + 1, ...)");
   app.add_option("--jobs", sweep.jobs, "Drops run at once");
   app.add_option("--csv", csv, "Write one row per drop to this CSV file");
+  std::string speeds_csv;
+  app.add_option("--piece-speeds-csv", speeds_csv, "Write every piece's mass and speed at insertion to this CSV file (one drop)");
   std::string render_dir;
   std::vector<int> render_size{1280, 720};
   app.add_option("--render", render_dir,
@@ -87,6 +92,7 @@ int main(int argc, char** argv) {
   if (!(c.size > 1e-3 && c.size < 1e3)) return fail("--size must be in (1e-3, 1e3) m");
   if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
+  c.speeds = speeds == "global" ? fracture::PieceSpeeds::GlobalShare : fracture::PieceSpeeds::LocalEnergy;
   if (c.threads < -1 || c.threads > 256) return fail("--threads must be in [-1, 256]");
   if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
   if (delay < -1 || delay > 100) return fail("--delay must be in [0, 100] steps");
@@ -106,6 +112,8 @@ int main(int argc, char** argv) {
   if (sweep.jobs < 1 || sweep.jobs > 256) return fail("--jobs must be in [1, 256]");
   if (!render_dir.empty() && (!sweep.parameter.empty() || sweep.repeat > 1 || c.engine == "both" || !csv.empty()))
     return fail("--render pictures one drop: not with --sweep, --repeat, --engine both or --csv");
+  if (!speeds_csv.empty() && (!sweep.parameter.empty() || sweep.repeat > 1 || c.engine == "both" || !csv.empty()))
+    return fail("--piece-speeds-csv records one drop: not with --sweep, --repeat, --engine both or --csv");
   if (render_size.size() != 2 || render_size[0] < 16 || render_size[1] < 16 || render_size[0] > 8192 || render_size[1] > 8192)
     return fail("--render-size needs a width and a height in [16, 8192] pixels");
 #ifndef DROP_HAS_RENDER
@@ -161,11 +169,13 @@ int main(int argc, char** argv) {
                 "on the simulation thread %.2f (%.1f us per body, %d bodies); preparation %.1f ms\n"
                 "  steps (engine + update): mean engine %.3f ms, p99 %.2f ms, max %.2f ms; longest update() %.2f ms; pieces entered %d "
                 "steps after their impact\n"
-                "  mass error %.2e, momentum error %.2e, swap energy excess %.1e, max energy ratio %.4f; %d convex parts\n",
+                "  mass error %.2e, momentum error %.2e, swap energy excess %.1e, max energy ratio %.4f; %d convex parts\n"
+                "  fastest piece %.2f m/s (%.2f times the impact's speed change); dissipated %.3g J of E_S - E_F\n",
                 r.pieces, r.events, r.impact_speed_change, r.strain_energy, r.fracture_energy, r.fracture_ms, r.ms_load, r.ms_solve,
                 r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_shapes, r.ms_world, r.world_us_per_piece, r.bodies_created,
                 r.prepare_ms, r.step_ms, r.p99_step_ms, r.max_step_ms, r.max_update_ms, r.insert_latency_steps, r.mass_rel_error,
-                r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio, r.collision_parts);
+                r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio, r.collision_parts, r.max_piece_speed,
+                r.max_piece_speed / std::max(r.impact_speed_change, 1e-30), r.dissipated_energy);
   for (size_t i = 0; i < r.event_ms.size(); ++i) {
     const fracture::FractureTimings& t = r.event_ms[i];
     std::printf("  event %zu: %d pieces; workers %.1f ms (solve %.1f, split %.1f, pieces %.1f, shapes %.1f); simulation thread: swap %.2f ms, "
@@ -187,6 +197,14 @@ int main(int argc, char** argv) {
   }
 #endif
 
+  if (!speeds_csv.empty()) {
+    std::FILE* f = std::fopen(speeds_csv.c_str(), "w");
+    if (!f) return fail("cannot write " + speeds_csv);
+    std::fprintf(f, "engine,speeds,event,mass_kg,speed_m_s,speed_change_m_s\n");
+    for (const auto& [event, mass, speed] : r.piece_speeds)
+      std::fprintf(f, "%s,%s,%d,%.9g,%.9g,%.9g\n", c.engine.c_str(), speeds.c_str(), static_cast<int>(event), mass, speed, r.impact_speed_change);
+    std::fclose(f);
+  }
   JsonLine json;
   json.add("engine", c.engine).add("mesh", c.mesh_name).add("tets", r.tets).add("material", c.material_name).add("Gc", Gc);
   json.add("height", c.height).add("dt", c.dt).add("seed", static_cast<long long>(c.seed)).add("fractured", r.fractured);
@@ -195,6 +213,7 @@ int main(int argc, char** argv) {
   json.add("max_swap_energy_excess", r.max_swap_energy_excess).add("max_energy_ratio", r.max_energy_ratio).add("hash", r.hash);
   json.add("threads", c.threads).add("paced", c.pace).add("max_update_ms", r.max_update_ms).add("p99_step_ms", r.p99_step_ms);
   json.add("max_step_ms", r.max_step_ms).add("insert_latency_steps", r.insert_latency_steps).add("world_us_per_piece", r.world_us_per_piece);
+  json.add("speed_change", r.impact_speed_change).add("max_piece_speed", r.max_piece_speed).add("dissipated_energy", r.dissipated_energy);
   std::printf("%s\n", json.str().c_str());
   return kOk;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@
 #include "fracture/sampling/rng.hpp"
 #include "fracture/split/node_partition.hpp"
 #include "fracture/split/tet_split.hpp"
+#include "fracture/velocity/local_energy_limit.hpp"
 #include "fracture/velocity/tau_velocities.hpp"
 
 namespace fracture {
@@ -43,6 +45,12 @@ enum class PartitionDistance {
   Euclidean,       ///< nearest point (Voronoi)
   EnergyWeighted,  ///< Zheng & James 2010: distance times (psi_k / mean psi)^(1/3) of the point's tet,
                    ///< so high-energy points own smaller cells (pieces of similar energy)
+};
+
+/// How the pieces' velocities share the released energy.
+enum class PieceSpeeds {
+  GlobalShare,  ///< one tau for all pieces: Delta KE = E_S - E_F exactly (Zheng & James 2010, SPEC §7)
+  LocalEnergy,  ///< the tau velocities, each piece limited to the energy released in it; Delta KE <= E_S - E_F
 };
 
 /// Settings of one fracture event. Every field has a default; units are SI.
@@ -61,6 +69,9 @@ struct FractureSettings {
   /// (Pa) a crack needs a principal stress above this somewhere; < 0: the material's tensile
   /// strength; 0: no stress criterion (the energy alone decides, the thesis)
   double tensile_strength = -1;
+  /// How the released energy E_S - E_F is shared among the pieces (SPEC §7 and
+  /// velocity/local_energy_limit.hpp).
+  PieceSpeeds speeds = PieceSpeeds::LocalEnergy;
 };
 
 /// The outcome of one fracture event.
@@ -85,6 +96,14 @@ struct FractureResult {
   std::vector<Vec3> linear_velocity;             ///< per piece, of its centre of mass (m/s)
   std::vector<Vec3> angular_velocity;            ///< per piece (rad/s)
   double tau = 0, tau_a = 0, tau_b = 0;          ///< the tau solve (s, J/s^2, J/s)
+  double kinetic_energy_gain = 0;  ///< Delta KE of the pieces over the parent's rigid motion (J), <= E_S - E_F
+  double dissipated_energy = 0;    ///< E_S - E_F - Delta KE (J), >= 0: what PieceSpeeds::LocalEnergy did not give the pieces
+  int speed_limited_pieces = 0;    ///< pieces held to their own energy (PieceSpeeds::LocalEnergy)
+  double max_relative_speed = 0;   ///< largest piece-centre speed relative to the parent's rigid motion (m/s)
+  /// v_e = sqrt(2 psi_max / rho) (m/s): with LocalEnergy no piece's own share moves it faster
+  /// than this relative to the parent; the common momentum correction (correction_speed) adds to it
+  double elastic_speed_bound = 0;
+  double correction_speed = 0;     ///< (m/s) see local_energy_limit.hpp
   double ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0;  ///< phase times (ms)
 };
 
@@ -121,6 +140,38 @@ Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids
   std::array<Eigen::Matrix<Scalar, 3, 1>, 4> x;
   for (int k = 0; k < 4; ++k) x[static_cast<size_t>(k)] = mesh.nodes.row(ids[static_cast<size_t>(k)]).transpose();
   return split_crack_area<Scalar>(ids, x, o, [&](int k) { return partition.point(k); }, split);
+}
+
+
+// The crack area of a piece (m^2): its faces tagged kCrackTag.
+template <class Scalar>
+double crack_area(const TriMesh<Scalar>& s) {
+  double area = 0;
+  for (int f = 0; f < s.num_faces(); ++f) {
+    if (s.tags.size() == 0 || s.tags(f) != TriMesh<Scalar>::kCrackTag) continue;
+    const Eigen::Matrix<Scalar, 3, 1> p0 = s.vertices.row(s.faces(f, 0)).transpose();
+    area += 0.5 * static_cast<double>((s.vertices.row(s.faces(f, 1)).transpose() - p0).cross(s.vertices.row(s.faces(f, 2)).transpose() - p0).norm());
+  }
+  return area;
+}
+
+// The speeds' phase after the tau solve: with LocalEnergy, each piece held to e_d = E_S,d - Gc A_d / 2
+// (velocity/local_energy_limit.hpp); either way, the kinetic energy given and the rest dissipated.
+template <class Scalar>
+void limit_piece_speeds(FractureResult<Scalar>& r, const StrainEnergy<Scalar>& energy, const Material& material, double Gc,
+                        const RigidMotion<Scalar>& motion, PieceSpeeds speeds) {
+  const double released = std::max(0.0, r.strain_energy - r.fracture_energy);
+  const double psi_max = energy.energy_density.size() ? static_cast<double>(energy.energy_density.maxCoeff()) : 0.0;
+  r.elastic_speed_bound = std::sqrt(2 * std::max(0.0, psi_max) / material.density);
+  std::vector<double> budget(r.pieces.size(), std::numeric_limits<double>::infinity());
+  if (speeds == PieceSpeeds::LocalEnergy)
+    for (size_t d = 0; d < r.pieces.size(); ++d) budget[d] = r.pieces[d].strain_energy - 0.5 * Gc * crack_area(r.pieces[d].surface);
+  const LocalEnergyLimit limit = local_energy_limit(r.mass, motion, budget, r.linear_velocity, r.angular_velocity);
+  r.kinetic_energy_gain = limit.kinetic_energy_gain;
+  r.dissipated_energy = std::max(0.0, released - limit.kinetic_energy_gain);
+  r.speed_limited_pieces = limit.limited_pieces;
+  r.max_relative_speed = limit.max_relative_speed;
+  r.correction_speed = limit.correction_speed;
 }
 
 }  // namespace detail
@@ -320,7 +371,8 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   piece_settings.density = material.density;
   piece_settings.min_volume = settings.min_piece_volume > 0 ? settings.min_piece_volume
                                                             : settings.min_piece_volume_fraction * static_cast<double>(volume.sum());
-  PieceSet<Scalar> set = build_pieces(mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces);
+  PieceSet<Scalar> set =
+      build_pieces(mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces, &energy.energy_density);
   r.split_tets = set.split_tets;
   r.merged_pieces = set.merged;
   r.crack_area = static_cast<double>(set.crack_area);
@@ -352,6 +404,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   r.tau_b = tau.b;
   r.linear_velocity = tau.linear_velocity;
   r.angular_velocity = tau.angular_velocity;
+  detail::limit_piece_speeds(r, energy, material, Gc, motion, settings.speeds);
   r.ms_velocity = detail::lap_ms(tq);
   r.fractured = true;
   return r;

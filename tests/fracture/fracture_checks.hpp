@@ -72,7 +72,13 @@ inline void check_fracture_invariants(const fracture::TetMesh<double>& body, dou
   CHECK((angular - l0).norm() <= 1e-9 * l_scale);
   const double ke0 = 0.5 * parent.mass * motion.linear_velocity.squaredNorm() + 0.5 * motion.angular_velocity.dot(parent.inertia * motion.angular_velocity);
   const double released = r.strain_energy - r.fracture_energy;
-  CHECK(std::abs(kinetic_energy(r) - ke0 - released) <= 1e-9 * std::max(released, ke0));
+  // The energy ledger: the pieces gain exactly what the result says, the rest of E_S - E_F is
+  // dissipated, and no speed exceeds the elastic bound plus the common momentum correction.
+  const double tolerance = 1e-9 * std::max(released, ke0);
+  CHECK(std::abs(kinetic_energy(r) - ke0 - r.kinetic_energy_gain) <= tolerance);
+  CHECK(std::abs(r.kinetic_energy_gain + r.dissipated_energy - released) <= tolerance);
+  CHECK(r.kinetic_energy_gain <= released + tolerance);
+  CHECK(r.max_relative_speed <= r.elastic_speed_bound + r.correction_speed + 1e-9);
   CHECK(std::abs(r.tau_b) <= 1e-9 * std::sqrt(std::max(r.tau_a * released, 1e-300)));
 }
 

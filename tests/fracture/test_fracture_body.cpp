@@ -69,9 +69,11 @@ TEST_CASE("Fracture conserves volume, momentum and the energy balance - pieces a
   const double body_volume = fracture::tet_quality(mesh).volume;
   const auto placement = GENERATE(fracture::CutPlacement::Midpoint, fracture::CutPlacement::Bisector);
   const auto seed = GENERATE(1u, 2u, 3u);
+  const auto speeds = GENERATE(fracture::PieceSpeeds::GlobalShare, fracture::PieceSpeeds::LocalEnergy);
   fracture::FractureSettings settings;
   settings.seed = seed;
   settings.cut = placement;
+  settings.speeds = speeds;
   fracture::RigidMotion<double> motion;
   const auto parent_mass = fracture::mass_properties(mesh, glass().density);
   motion.center = parent_mass.center;
@@ -108,7 +110,13 @@ TEST_CASE("Fracture conserves volume, momentum and the energy balance - pieces a
   const double ke0 = 0.5 * parent_mass.mass * motion.linear_velocity.squaredNorm() +
                      0.5 * motion.angular_velocity.dot(parent_mass.inertia * motion.angular_velocity);
   const double released = r.strain_energy - r.fracture_energy;
-  CHECK(std::abs(fracture_test::kinetic_energy(r) - ke0 - released) <= 1e-9 * released);
+  // The ledger: the pieces gain Delta KE, the rest is dissipated; one tau gives them all of it.
+  const double gain = fracture_test::kinetic_energy(r) - ke0;
+  CHECK(std::abs(gain - r.kinetic_energy_gain) <= 1e-9 * released);
+  CHECK(std::abs(r.kinetic_energy_gain + r.dissipated_energy - released) <= 1e-9 * released);
+  CHECK(r.kinetic_energy_gain <= released * (1 + 1e-9));
+  if (speeds == fracture::PieceSpeeds::GlobalShare) CHECK(std::abs(gain - released) <= 1e-9 * released);
+  if (speeds == fracture::PieceSpeeds::LocalEnergy) CHECK(r.max_relative_speed <= r.elastic_speed_bound + r.correction_speed + 1e-9);
   // Pieces that start from one rigid motion: the linear term of Delta E_K(tau) vanishes.
   CHECK(std::abs(r.tau_b) <= 1e-9 * std::sqrt(r.tau_a * released));
 }

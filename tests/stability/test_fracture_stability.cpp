@@ -136,53 +136,62 @@ TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces
                                                                                                 << " tets below 1 deg)");
 }
 
-TEST_CASE("Stability: tiny debris gets huge speeds unless merged - merged, no piece above the speed cap", "[stability][debris]") {
-  // The tau solve gives every piece the crack impulses of its faces: a crumb with some crack area
-  // and almost no mass can take a large share of the released energy and fly off at an absurd
-  // speed. Pieces under the minimum volume (FractureSettings::min_piece_volume_fraction, 1e-4 of
-  // the body) are merged into their neighbour (and the clamp keeps cut points 10% from the nodes,
-  // so crumbs are rarer to begin with; the naive run below has neither). The cap: a piece of mass m can take at most all of
-  // E_S - E_F, so with merging no piece is faster than sqrt(2 (E_S - E_F) / (1e-4 M)) relative to
-  // the parent; an unmerged crumb has no such bound.
+TEST_CASE("Stability: tiny debris gets huge speeds from a global energy share - merging or local energy bounds them", "[stability][debris]") {
+  // The tau solve gives every piece the crack impulses of its faces: with one tau for all
+  // (PieceSpeeds::GlobalShare) a crumb with some crack area and almost no mass can take a large
+  // share of the released energy and fly off at an absurd speed. Two things bound it:
+  //  - merging pieces under the minimum volume (1e-4 of the body, with the cut clamp): a piece of
+  //    mass m takes at most all of E_S - E_F, so none is faster than sqrt(2 (E_S - E_F) / (1e-4 M));
+  //  - PieceSpeeds::LocalEnergy (the default): a piece only gets the energy released in it, so
+  //    even unmerged crumbs stay under the elastic bound v_e = sqrt(2 psi_max / rho) plus the
+  //    common momentum correction (velocity/local_energy_limit.hpp).
   const PreparedBody<double>& body = stability::glass_spot();
   const double speed = 12.0;
-  auto run = [&](double fraction, std::uint64_t seed) {
+  auto run = [&](double fraction, std::uint64_t seed, PieceSpeeds speeds) {
     FractureSettings fs;
     fs.cut = CutPlacement::Bisector;
     fs.max_points = 128;
     fs.seed = seed;
+    fs.speeds = speeds;
     fs.min_piece_volume_fraction = fraction;
     if (fraction == 0) fs.cut_clamp = 1e-3;  // the naive split: no clamp (the smallest accepted) and no merging
     FractureResult<double> r = stability::land(body, stability::landing(body, speed), fs).result;
     REQUIRE(r.fractured);
     return r;
   };
-  double naive_speed = 0, merged_speed = 0, naive_min_volume = 1e30, merged_min_volume = 1e30, cap = 1e30;
-  int merged_count = 0;
+  double naive_speed = 0, merged_speed = 0, local_speed = 0, naive_min_volume = 1e30, merged_min_volume = 1e30, cap = 1e30;
+  int merged_count = 0, over_bound = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const FractureResult<double> naive = run(0, seed), merged = run(1e-4, seed);
+    const FractureResult<double> naive = run(0, seed, PieceSpeeds::GlobalShare), merged = run(1e-4, seed, PieceSpeeds::GlobalShare);
+    const FractureResult<double> local = run(0, seed, PieceSpeeds::LocalEnergy);
     for (const auto& p : naive.pieces) naive_min_volume = std::min(naive_min_volume, p.volume);
     for (const auto& p : merged.pieces) merged_min_volume = std::min(merged_min_volume, p.volume);
     naive_speed = std::max(naive_speed, max_piece_speed(naive));
     merged_speed = std::max(merged_speed, max_piece_speed(merged));
+    local_speed = std::max(local_speed, max_piece_speed(local));
+    over_bound += local.max_relative_speed > local.elastic_speed_bound + local.correction_speed + 1e-9;
     merged_count += merged.merged_pieces;
     cap = std::min(cap, std::sqrt(2 * (merged.strain_energy - merged.fracture_energy) / (1e-4 * body.mass.mass)));
-    std::printf("seed %llu: unmerged %zu pieces, fastest %.1f m/s | merged %zu pieces (%d merged), fastest %.1f m/s\n",
+    std::printf("seed %llu: unmerged %zu pieces, fastest %.1f m/s | merged %zu pieces (%d merged), fastest %.1f m/s | unmerged, local "
+                "energy: fastest %.1f m/s (v_e %.1f m/s, correction %.2f m/s), %.0f%% of E_S - E_F dissipated\n",
                 static_cast<unsigned long long>(seed), naive.pieces.size(), max_piece_speed(naive), merged.pieces.size(),
-                merged.merged_pieces, max_piece_speed(merged));
+                merged.merged_pieces, max_piece_speed(merged), max_piece_speed(local), local.elastic_speed_bound, local.correction_speed,
+                100 * local.dissipated_energy / (local.strain_energy - local.fracture_energy));
   }
   const double V = body.mass.volume;
   std::printf("12 m/s landing: smallest piece: unmerged %.2e of the body, merged %.2e; fastest: unmerged %.1f m/s, merged %.1f m/s (cap %.0f "
-              "m/s)\n",
-              naive_min_volume / V, merged_min_volume / V, naive_speed, merged_speed, cap);
+              "m/s), unmerged with local energy %.1f m/s\n",
+              naive_min_volume / V, merged_min_volume / V, naive_speed, merged_speed, cap, local_speed);
   CHECK(naive_min_volume < 1e-4 * V);
-  // Unmerged crumbs fly faster than any merged piece. (Before cut points were clamped correctly,
-  // Bisector crumbs at the nodes flew faster than the cap itself, 366 m/s; with the clamp the
-  // fastest is 246 m/s.)
+  // Unmerged crumbs with a global share fly faster than any merged piece. (Before cut points were
+  // clamped correctly, Bisector crumbs at the nodes flew faster than the cap itself, 366 m/s.)
   CHECK(naive_speed > 1.5 * merged_speed);
   CHECK(merged_count > 0);
   CHECK(merged_min_volume >= 1e-4 * V);
   CHECK(merged_speed <= cap);
+  // The same unmerged crumbs held to their own energy: under the elastic bound, and slower.
+  CHECK(over_bound == 0);
+  CHECK(local_speed < naive_speed / 2);
 }
 
 TEST_CASE("Stability: an impact far above the budget - the naive loop's work grows without bound, the budget caps it",

@@ -32,6 +32,7 @@ struct Piece {
   int owner = -1;                       ///< fracture point of its region (the largest one when pieces were merged)
   Scalar volume = 0;                    ///< (m^3)
   MassProperties<Scalar> mass;          ///< at PieceSettings::density, as mass_properties(mesh, density) gives them
+  double strain_energy = 0;             ///< (J) the parent's strain energy in its volume (when build_pieces was given the density)
 };
 
 /// How pieces are made.
@@ -150,9 +151,12 @@ struct PieceScratch {
 /// @param owner        #N owner (fracture point index) of every node
 /// @param owner_point  callable (int o) -> position of fracture point o (m), for Bisector cuts
 /// @param scratch      temporaries reused between calls (see PieceScratch)
+/// @param energy_density optional #T strain-energy density of the parent's tets (J/m^3): each
+///                     piece's Piece::strain_energy (a split tet's share by sub-tet volume)
 template <class Scalar, class OwnerPoint>
 PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point,
-                              const PieceSettings& settings, PieceScratch<Scalar>& scratch) {
+                              const PieceSettings& settings, PieceScratch<Scalar>& scratch,
+                              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>* energy_density = nullptr) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const int T = mesh.num_tets(), N = mesh.num_nodes();
   PieceSet<Scalar> result;
@@ -404,6 +408,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     };
     MassMoments<Scalar> moments;
     Scalar volume = 0;
+    double strain_energy = 0;
     // The piece's tets are written straight into its mesh, local indices as they are assigned.
     Eigen::Index tet_count = 0;
     for (int i = piece_slot_begin[static_cast<size_t>(p)]; i < piece_slot_begin[static_cast<size_t>(p) + 1]; ++i) {
@@ -416,6 +421,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
       const int q = piece_slots[static_cast<size_t>(i)];
       const int t = slot_tet[static_cast<size_t>(q)];
       volume += slot_volume[static_cast<size_t>(q)];
+      if (energy_density) strain_energy += static_cast<double>(slot_volume[static_cast<size_t>(q)] * (*energy_density)(t));
       const int si = split_of[static_cast<size_t>(t)];
       if (si < 0) {
         int* l = next_tet;
@@ -453,6 +459,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     piece.mesh.nodes.resize(static_cast<Eigen::Index>(nodes.size()), 3);
     for (size_t i = 0; i < nodes.size(); ++i) piece.mesh.nodes.row(static_cast<Eigen::Index>(i)) = nodes[i].transpose();
     piece.volume = volume;
+    piece.strain_energy = strain_energy;
     piece.mass = moments.finish(settings.density);
 
     // The surface, with its own compact vertices.

@@ -55,6 +55,8 @@ struct FractureEvent {
   double kinetic_energy_removed = 0; ///< this body's share of the kinetic energy the collision removed (J)
   double strain_energy = 0;          ///< E_S after the energy cap (J)
   double fracture_energy = 0;        ///< E_F = Gc A_F (J)
+  double kinetic_energy_gain = 0;    ///< the pieces' kinetic energy over the parent's rigid motion (J), <= E_S - E_F
+  double dissipated_energy = 0;      ///< E_S - E_F the pieces did not receive (J; FractureSettings::speeds)
   int points = 0;                    ///< fracture points
   bool points_budget_reached = false;
   std::uint64_t hash = 0;            ///< hash_pieces of the result: same inputs, same seed, same hash

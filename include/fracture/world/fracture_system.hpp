@@ -903,6 +903,8 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   event.strain_energy = broken.strain_energy;
   event.contact_time = broken.contact_time;
   event.fracture_energy = r.fracture_energy;
+  event.kinetic_energy_gain = r.kinetic_energy_gain;
+  event.dissipated_energy = r.dissipated_energy;
   event.points = r.points;
   event.points_budget_reached = r.points_budget_reached;
   event.hash = broken.hash;
