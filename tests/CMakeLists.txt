@@ -196,11 +196,13 @@ add_subdirectory(stability)
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
 # other pieces.
-# Re-pinned 2026-12-22: pieces held to the energy released in them (PieceSpeeds::LocalEnergy, the
-# default) change their velocities; with one tau for all (--piece-speeds global) the drop is the
-# scene pinned before, a9a8d9952186f4e7 (drop:reference_hash_global_share).
-set(FRACTURE_REFERENCE_HASH 248389767ed47320)
-set(FRACTURE_REFERENCE_HASH_GLOBAL_SHARE a9a8d9952186f4e7)
+# Re-pinned 2026-12-22: only the strain energy above the strength's density pays for cracks
+# (CrackEnergy::AboveStrength) and pieces are held to the energy released in them
+# (PieceSpeeds::LocalEnergy), both defaults now; with the thesis' rules (--crack-energy total
+# --piece-speeds global) the drop is the scene pinned before, a9a8d9952186f4e7
+# (drop:reference_hash_thesis_rules).
+set(FRACTURE_REFERENCE_HASH cef931718b4ca814)
+set(FRACTURE_REFERENCE_HASH_THESIS_RULES a9a8d9952186f4e7)
 if(TARGET drop_benchmark)
   function(drop_test name rc regex)
     add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
@@ -208,7 +210,7 @@ if(TARGET drop_benchmark)
     set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
   drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
-  drop_test(reference_hash_global_share 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_GLOBAL_SHARE}\"" --piece-speeds global)
+  drop_test(reference_hash_thesis_rules 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_THESIS_RULES}\"" --piece-speeds global --crack-energy total)
   # CHOLMOD's BLAS runs on one thread whatever OPENBLAS_NUM_THREADS says (solve/blas_threads.hpp):
   # before, two BLAS threads gave other pieces.
   drop_test(reference_hash_blas_threads 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")

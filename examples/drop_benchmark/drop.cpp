@@ -70,6 +70,7 @@ DropResult run_drop(const DropConfig& c) {
   desc.fracture.seed = c.seed;
   desc.fracture.max_points = c.max_pieces;
   desc.fracture.speeds = c.speeds;
+  desc.fracture.crack_energy = c.crack_energy;
   desc.target_tets = c.tets;
   desc.orientation = c.orientation.normalized();
   const Eigen::VectorXd z = (surface.vertices * desc.orientation.toRotationMatrix().transpose()).col(2);

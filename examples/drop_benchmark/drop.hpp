@@ -42,6 +42,7 @@ struct DropConfig {
   int tets = 10000;            ///< target tets of the body
   int max_pieces = 256;        ///< points (pieces) per event
   fracture::PieceSpeeds speeds = fracture::PieceSpeeds::LocalEnergy;  ///< how the pieces share E_S - E_F
+  fracture::CrackEnergy crack_energy = fracture::CrackEnergy::AboveStrength;  ///< which strain energy pays for cracks
   int threads = -1;            ///< FractureSystemSettings::worker_threads (-1: one per hardware thread; 0: synchronous)
   fracture::Executor* executor = nullptr;  ///< FractureSystemSettings::executor (an engine's job system; overrides threads)
   /// Step at the engine's rate (sleep until each step's wall-clock time, as a game's frame loop

@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
   std::string speeds = "local";
   app.add_option("--piece-speeds", speeds, "How pieces share E_S - E_F: local (each the energy released in it, the default) or global (one tau, SPEC §7)")
       ->check(CLI::IsMember({"local", "global"}));
+  std::string crack_energy = "above-strength";
+  app.add_option("--crack-energy", crack_energy,
+                 "Which strain energy pays for cracks: above-strength (only what exceeds sigma_t^2 / 2E, the default) or total (all of E_S, SPEC §5)")
+      ->check(CLI::IsMember({"above-strength", "total"}));
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;
   app.add_flag("--no-pace", no_pace, "Step as fast as possible instead of at the engine's rate (a single drop paces by default; sweeps never)");
@@ -93,6 +97,7 @@ int main(int argc, char** argv) {
   if (c.tets < 100 || c.tets > 2000000) return fail("--tets must be in [100, 2e6]");
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
   c.speeds = speeds == "global" ? fracture::PieceSpeeds::GlobalShare : fracture::PieceSpeeds::LocalEnergy;
+  c.crack_energy = crack_energy == "total" ? fracture::CrackEnergy::Total : fracture::CrackEnergy::AboveStrength;
   if (c.threads < -1 || c.threads > 256) return fail("--threads must be in [-1, 256]");
   if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
   if (delay < -1 || delay > 100) return fail("--delay must be in [0, 100] steps");

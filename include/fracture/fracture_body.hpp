@@ -47,6 +47,19 @@ enum class PartitionDistance {
                    ///< so high-energy points own smaller cells (pieces of similar energy)
 };
 
+/// Which strain energy pays for cracks. With all of it, any impact past the strength has eta E_S
+/// to spend, and a brittle material's small Gc buys as many pieces as the budgets allow: the count
+/// jumps from 1 to the budget at the threshold. Only the energy stored above the strength's energy
+/// density psi_t = sigma_t^2 / 2E (uniaxial tension at the strength) grows from zero there, so a
+/// body just past its threshold cracks into a few pieces and shatters only far above it, as
+/// brittle bodies do. (Grady, "Local inertial effects in dynamic fragmentation", J. Appl. Phys.
+/// 53, 1982, balances the fracture energy of the fragments against the energy available at
+/// failure; here that is the energy beyond what the material holds at its strength.)
+enum class CrackEnergy {
+  Total,          ///< E_S (Zheng & James 2010; SPEC §5)
+  AboveStrength,  ///< integral of (psi - sigma_t^2 / 2E)+ dV; E_S when there is no strength criterion
+};
+
 /// How the pieces' velocities share the released energy.
 enum class PieceSpeeds {
   GlobalShare,  ///< one tau for all pieces: Delta KE = E_S - E_F exactly (Zheng & James 2010, SPEC §7)
@@ -69,6 +82,8 @@ struct FractureSettings {
   /// (Pa) a crack needs a principal stress above this somewhere; < 0: the material's tensile
   /// strength; 0: no stress criterion (the energy alone decides, the thesis)
   double tensile_strength = -1;
+  /// Which strain energy pays for cracks (Gc A_F <= eta times it).
+  CrackEnergy crack_energy = CrackEnergy::AboveStrength;
   /// How the released energy E_S - E_F is shared among the pieces (SPEC §7 and
   /// velocity/local_energy_limit.hpp).
   PieceSpeeds speeds = PieceSpeeds::LocalEnergy;
@@ -81,7 +96,8 @@ struct FractureResult {
   bool fractured = false;
   std::string reason;              ///< why the body did not break (empty when it did)
   double strain_energy = 0;        ///< E_S (J)
-  double available_energy = 0;     ///< eta E_S (J)
+  double available_energy = 0;     ///< eta times crack_energy_source (J): what cracks may consume
+  double crack_energy_source = 0;  ///< E_S, or with CrackEnergy::AboveStrength the strain energy above the strength's density (J)
   double max_principal_stress = 0; ///< the largest principal stress of any tet (Pa, tension positive)
   double fracture_energy = 0;      ///< E_F = Gc A_F of the final cracks (J)
   double crack_area = 0;           ///< A_F (m^2)
@@ -233,9 +249,27 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   for (int t = 0; t < T; ++t)
     volume(t) = tet_signed_volume<Scalar>(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
                                           mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose());
-  const EnergyCdf cdf(settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density);
+  // The energy that pays for cracks (and where points fall): all of E_S, or only what is stored
+  // above the strength's energy density (CrackEnergy::AboveStrength).
+  const double psi_strength = settings.crack_energy == CrackEnergy::AboveStrength && strength > 0 && !settings.always_break
+                                  ? strength * strength / (2 * material.youngs_modulus)
+                                  : 0.0;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weight =
+      settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density;
+  r.crack_energy_source = energy.total;
+  if (psi_strength > 0) {
+    r.crack_energy_source = 0;
+    for (int t = 0; t < T; ++t) {
+      const double excess = std::max(0.0, static_cast<double>(energy.energy_density(t)) - psi_strength);
+      r.crack_energy_source += excess * static_cast<double>(volume(t));
+      weight(t) = static_cast<Scalar>(settings.sampling == SamplingWeight::StrainEnergy ? excess * static_cast<double>(volume(t)) : excess);
+    }
+    r.available_energy = settings.eta * r.crack_energy_source;
+  }
+  const EnergyCdf cdf(weight);
   if (!(cdf.total() > 0) || !(energy.total > 0)) {
-    r.reason = "no strain energy";
+    r.reason = psi_strength > 0 ? "no strain energy above the strength's energy density (" + std::to_string(psi_strength) + " J/m^3)"
+                                : "no strain energy";
     return r;
   }
   const double mean_density = energy.total / static_cast<double>(volume.sum());
@@ -360,7 +394,8 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   r.points = partition.num_points();
   r.incremental_crack_area = area;
   if (r.points < 2) {
-    r.reason = "two pieces would need more than eta * E_S = " + std::to_string(r.available_energy) + " J of crack energy";
+    r.reason = std::string("two pieces would need more than eta * ") + (psi_strength > 0 ? "(E_S above the strength)" : "E_S") + " = " +
+               std::to_string(r.available_energy) + " J of crack energy";
     return r;
   }
 

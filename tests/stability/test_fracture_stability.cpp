@@ -153,6 +153,7 @@ TEST_CASE("Stability: tiny debris gets huge speeds from a global energy share - 
     fs.max_points = 128;
     fs.seed = seed;
     fs.speeds = speeds;
+    fs.crack_energy = CrackEnergy::Total;  // all of E_S pays for cracks: many pieces, many crumbs
     fs.min_piece_volume_fraction = fraction;
     if (fraction == 0) fs.cut_clamp = 1e-3;  // the naive split: no clamp (the smallest accepted) and no merging
     FractureResult<double> r = stability::land(body, stability::landing(body, speed), fs).result;

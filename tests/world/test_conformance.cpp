@@ -252,6 +252,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
   }
   SECTION("live debris") {
     drop::DropConfig c = glass_drop(engine, 6.0);
+    c.crack_energy = fracture::CrackEnergy::Total;  // all of E_S pays for cracks: more pieces than the budget keeps
     c.tune = [](fracture::FractureSystemSettings& s) {
       s.max_debris = 10;
       s.min_breakable_size = 0.02;
@@ -259,6 +260,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     };
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.fractured);
+    INFO("pieces " << r.pieces << " in " << r.events << " events, bodies at the end " << r.bodies);
     CHECK(r.pieces > 10);   // pieces keep coming ...
     CHECK(r.bodies <= 10);  // ... the oldest make room
     CHECK(mentions(r, "debris"));
