@@ -75,6 +75,7 @@ fracture_add_test_executable(fracture_tests_fem
   fem/test_cantilever.cpp
   solve/test_solvers.cpp
   energy/test_strain_energy.cpp
+  fem/test_shared_preparation.cpp
 )
 target_link_libraries(fracture_tests_fem PRIVATE fracture::fracture)
 target_include_directories(fracture_tests_fem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

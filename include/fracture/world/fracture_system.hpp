@@ -47,6 +47,7 @@
 #include "fracture/result.hpp"
 #include "fracture/world/debris.hpp"
 #include "fracture/world/detail/rest_frame.hpp"
+#include "fracture/world/detail/shared_preparation.hpp"
 #include "fracture/world/fracture_report.hpp"
 #include "fracture/world/world.hpp"
 
@@ -133,6 +134,13 @@ struct FractureSystemSettings {
   /// Mesh and factorize registered bodies on the workers (add_body returns at once; the body is
   /// an unbreakable rigid body until its preparation is done; wait_until_prepared() waits).
   bool prepare_on_worker = false;
+  /// Breakable pieces of at least this many tets are prepared on the workers right after their
+  /// swap, so that when one is hit again its impact need not wait for a factorization (a 2 m drop's
+  /// remainder: about 100 ms); smaller pieces, and every piece without workers, are prepared when
+  /// first hit, inside that impact's pipeline. The pieces are the same either way. A piece prepared
+  /// ahead holds its factorization from its swap on (the tet budget counts it when it is hit).
+  /// 0: never ahead.
+  int prepare_pieces_ahead_min_tets = 1000;
   Mesher mesher;                   ///< for bodies given by their surface
 };
 
@@ -217,6 +225,7 @@ class FractureSystem {
     std::shared_ptr<PreparedBody<double>> prepared;  // null until prepared
     std::shared_ptr<PrepareJob> job;                 // a preparation on the workers
     std::shared_ptr<const TetMesh<double>> lazy_mesh;  // a piece's mesh, prepared when first hit hard
+    std::shared_ptr<detail::SharedPreparation> ahead;  // its preparation, started on the workers after the swap
     Material material;
     FractureSettings fracture;
     detail::RestFrame frame;
@@ -268,6 +277,7 @@ class FractureSystem {
   void collect_candidates(std::vector<Candidate>& out);
   bool decide(Candidate& c);
   static BreakOutput run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared, const std::shared_ptr<const TetMesh<double>>& lazy,
+                                  const std::shared_ptr<detail::SharedPreparation>& ahead,
                                   const Material& material, const PrepareSettings& prepare, const BreakInput& input, const BreakSettings& settings,
                                   ScratchPool& scratch, Executor* executor);
   ImpactInput impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed, FractureEvent& event) const;
@@ -748,13 +758,21 @@ FRACTURE_INLINE ImpactInput FractureSystem::impact_input(Candidate& c, const Bre
 // The work of one impact on a worker: a lazy piece's preparation, then break_body.
 FRACTURE_INLINE FractureSystem::BreakOutput FractureSystem::run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared,
                                                                          const std::shared_ptr<const TetMesh<double>>& lazy,
+                                                                         const std::shared_ptr<detail::SharedPreparation>& ahead,
                                                                          const Material& material, const PrepareSettings& prepare,
                                                                          const BreakInput& input, const BreakSettings& settings,
                                                                          ScratchPool& scratch, Executor* executor) {
   BreakOutput out;
   try {
     std::shared_ptr<PreparedBody<double>> body = prepared;
-    if (!body) {
+    if (!body && ahead) {
+      Result<std::shared_ptr<PreparedBody<double>>> p = ahead->get(out.prepare_ms);
+      if (!p) {
+        out.preparation = Error{p.error().code, "preparation failed, the body stays unbreakable: " + p.error().message};
+        return out;
+      }
+      body = out.prepared = p.value();
+    } else if (!body) {
       const auto t0 = std::chrono::steady_clock::now();
       TetMesh<double> mesh = *lazy;
       mesh.update_topology();
@@ -832,9 +850,9 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   bs.shapes = settings_.shapes;
 
   f.job = std::make_shared<BreakJob>();
-  auto run = [job = f.job, prepared = b.prepared, lazy = b.lazy_mesh, material = b.material, prepare = settings_.prepare,
+  auto run = [job = f.job, prepared = b.prepared, lazy = b.lazy_mesh, ahead = b.ahead, material = b.material, prepare = settings_.prepare,
               input = std::move(input), bs, scratch = scratch_, executor = executor_] {
-    job->finish(run_pipeline(prepared, lazy, material, prepare, input, bs, *scratch, executor));
+    job->finish(run_pipeline(prepared, lazy, ahead, material, prepare, input, bs, *scratch, executor));
   };
   b.breaking = true;
   in_flight_.push_back(std::move(f));
@@ -862,6 +880,7 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   if (!out.preparation) {
     report_preparation(out.preparation, report_.budgets, report_.errors);
     b.lazy_mesh.reset();
+    b.ahead.reset();
     return;
   }
   if (!out.broken) {
@@ -874,6 +893,7 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
     if (out.prepared) {  // keep the piece's preparation for its next impact
       report_preparation(attach(b, out.prepared), report_.budgets, report_.errors);
       b.lazy_mesh.reset();
+      b.ahead.reset();
     }
     report_.unbroken.push_back({f.body, f.event.speed_change, broken->strain_energy, broken->reason});
     return;
@@ -973,6 +993,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   make_room(static_cast<int>(descs.size()));
   std::vector<BodyId> ids(descs.size());
   world_.create_bodies(descs.data(), descs.size(), f.body, ids.data());
+  std::vector<std::shared_ptr<detail::SharedPreparation>> ahead;  // pieces to prepare on the workers
   debris_.erase(f.body);
   for (size_t k = 0; k < descs.size(); ++k) {
     PieceBody& pb = event.pieces[index[k]];
@@ -989,6 +1010,10 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
     Breakable child;
     child.lazy_mesh = std::shared_ptr<const TetMesh<double>>(f.broken, &broken.result.pieces[index[k]].mesh);
     child.material = parent.material;
+    if (executor_ && settings_.prepare_pieces_ahead_min_tets > 0 && child.lazy_mesh->num_tets() >= settings_.prepare_pieces_ahead_min_tets) {
+      child.ahead = std::make_shared<detail::SharedPreparation>(child.lazy_mesh, child.material, settings_.prepare);
+      ahead.push_back(child.ahead);
+    }
     child.fracture = parent.fracture;
     child.frame.center = shape.center;
     child.frame.axes = shape.axes;
@@ -1002,6 +1027,12 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   event.result = std::shared_ptr<const FractureResult<double>>(f.broken, &broken.result);
   event.latency_steps = static_cast<int>(steps_ - f.decided_step);
   event.ms.world = detail::elapsed_ms(ts);
+  // Once the swap is done (not during it, on the cores it needs): a piece removed before its task
+  // runs is not prepared for nothing.
+  for (const auto& a : ahead)
+    executor_->submit([weak = std::weak_ptr<detail::SharedPreparation>(a)] {
+      if (auto prepare = weak.lock()) prepare->run_if_idle();
+    });
   event.ms.total = event.ms.pipeline + event.ms.world;
   report_.insert_ms += event.ms.world;
   report_.events.push_back(std::move(event));
