@@ -158,7 +158,6 @@ Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids
   return split_crack_area<Scalar>(ids, x, o, [&](int k) { return partition.point(k); }, split);
 }
 
-
 // The crack area of a piece (m^2): its faces tagged kCrackTag.
 template <class Scalar>
 double crack_area(const TriMesh<Scalar>& s) {
