@@ -111,9 +111,11 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 
 # fracture_tool: exit statuses and the JSON last line, on good and bad input.
 if(TARGET fracture_tool)
+  # fracture_tool_test(name rc regex [BOUNDS "field<=value,..."] tool arguments...)
   function(fracture_tool_test name rc regex)
-    add_test(NAME tool:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:fracture_tool>;${ARGN}"
-      -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
+    cmake_parse_arguments(PARSE_ARGV 3 T "" "BOUNDS" "")
+    add_test(NAME tool:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:fracture_tool>;${T_UNPARSED_ARGUMENTS}"
+      -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" "-DEXPECT_BOUNDS=${T_BOUNDS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
   endfunction()
   fracture_tool_test(mesh_spot 0 "\"tets\": [0-9]+.*\"inverted\": 0.*\"input_open\": false"
     mesh ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --out ${CMAKE_CURRENT_BINARY_DIR}/spot_tool.vtk)
@@ -146,6 +148,7 @@ if(TARGET fracture_tool)
   fracture_tool_test(solve_e_without_nu 2 "\"error\": \"--E and --nu must be given together"
     solve ${_fem_data}/block.node --fixed ${_fem_data}/block_fixed.txt --forces ${_fem_data}/block_forces.txt --E 1e9)
   fracture_tool_test(impact_spot 0 "\"strain_energy\": [0-9.e+-]+, \"contact_time\": [0-9.e+-]+, \"patch_radius\": [0-9.e+-]+, \"net_force_rel\": [0-9.e-]+, \"net_moment_rel\": [0-9.e-]+, \"iterations\": [0-9]+, \"converged\": true.*\"point\": \\[.*\"ms\": {\"prepare\": [0-9.e+-]+, \"solve\""
+    BOUNDS "net_force_rel<=1e-10,net_moment_rel<=1e-10"  # the contact load and the body's inertia balance (d'Alembert)
     impact ${FRACTURE_ASSETS_DIR}/spot.obj --target-tets 3000 --material porcelain --point 0.06 0.2 -0.7 --impulse 0 0 3000
     --velocity 0 0 -4.4 --mode corotational)
   fracture_tool_test(impact_local_radius 0 "\"strain_energy\": [0-9.e+-]+.*\"converged\": true"
@@ -205,12 +208,17 @@ add_subdirectory(stability)
 set(FRACTURE_REFERENCE_HASH cef931718b4ca814)
 set(FRACTURE_REFERENCE_HASH_THESIS_RULES a9a8d9952186f4e7)
 if(TARGET drop_benchmark)
+  # drop_test(name rc regex [BOUNDS "field<=value,..."] drop_benchmark arguments...)
   function(drop_test name rc regex)
-    add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${ARGN}"
-      -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
+    cmake_parse_arguments(PARSE_ARGV 3 T "" "BOUNDS" "")
+    add_test(NAME drop:${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:drop_benchmark>;${T_UNPARSED_ARGUMENTS}"
+      -DEXPECT_RC=${rc} "-DEXPECT_REGEX=${regex}" "-DEXPECT_BOUNDS=${T_BOUNDS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_tool.cmake)
     set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
-  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"mass_rel_error\": [0-9.e-]+.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
+  # The swap keeps mass and momentum (to the engines' float rounding) and adds no energy beyond
+  # E_S - E_F; no piece leaves faster than twice the impact's speed change (6.38 m/s) with local energy.
+  drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\""
+    BOUNDS "mass_rel_error<=1e-6,momentum_rel_error<=1e-6,max_swap_energy_excess<=1e-5,max_piece_speed<=12.76,dissipated_energy>=0,insert_latency_steps<=3")
   drop_test(reference_hash_thesis_rules 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_THESIS_RULES}\"" --piece-speeds global --crack-energy total)
   # CHOLMOD's BLAS runs on one thread whatever OPENBLAS_NUM_THREADS says (solve/blas_threads.hpp):
   # before, two BLAS threads gave other pieces.

@@ -1,5 +1,7 @@
 # Runs a command-line tool and checks its exit status and the JSON object on its last stdout
-# line. Arguments: COMMAND (a ;-list), EXPECT_RC, EXPECT_REGEX (matched against the last line).
+# line. Arguments: COMMAND (a ;-list), EXPECT_RC, EXPECT_REGEX (matched against the last line),
+# optional EXPECT_BOUNDS: comma-separated "field<=value" or "field>=value" checks of the last
+# line's numeric fields (so a value, not only its format, is tested).
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(STRIP "${out}" out)
 string(REGEX REPLACE ".*\n" "" last "${out}")
@@ -11,5 +13,23 @@ if(NOT last MATCHES "^{.*}$")
 endif()
 if(NOT last MATCHES "${EXPECT_REGEX}")
   message(FATAL_ERROR "last line does not match '${EXPECT_REGEX}':\n${last}")
+endif()
+if(EXPECT_BOUNDS)
+  string(REPLACE "," ";" bounds "${EXPECT_BOUNDS}")
+  foreach(bound IN LISTS bounds)
+    if(NOT bound MATCHES "^([a-z_]+)(<=|>=)(.+)$")
+      message(FATAL_ERROR "bad bound '${bound}' (field<=value or field>=value)")
+    endif()
+    set(field "${CMAKE_MATCH_1}")
+    set(op "${CMAKE_MATCH_2}")
+    set(limit "${CMAKE_MATCH_3}")
+    if(NOT last MATCHES "\"${field}\": (-?[0-9.]+(e[-+]?[0-9]+)?)")
+      message(FATAL_ERROR "no numeric field '${field}' in the last line:\n${last}")
+    endif()
+    set(value "${CMAKE_MATCH_1}")
+    if((op STREQUAL "<=" AND value GREATER limit) OR (op STREQUAL ">=" AND value LESS limit))
+      message(FATAL_ERROR "${field} = ${value}, expected ${op} ${limit}:\n${last}")
+    endif()
+  endforeach()
 endif()
 message(STATUS "ok: ${last}")
