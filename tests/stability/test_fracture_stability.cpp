@@ -30,41 +30,40 @@ TEST_CASE("Stability: an impulse divided by the engine's step depends on dt - th
   // The engine reports the impulse of the landing, J = m v, whatever its step. The naive force
   // J / dt gives a strain energy ~ 1 / dt^2: a 60 Hz engine sees a gentle touch, a 1 kHz one a
   // hammer blow, so whether (and into how many pieces) the body breaks depends on the step.
-  // The Hertz contact time depends on the bodies and the approach speed only.
+  // The Hertz contact time depends on the bodies and the approach speed only: the step is not an
+  // input of the library's load, so its independence of dt is tested where dt exists, in the
+  // engines (test_engine_stability.cpp: the same drop at 60 and 240 Hz); here, the one Hertz load
+  // against the naive ones.
   const PreparedBody<double>& body = stability::glass_spot();
   FractureSettings fs;
   fs.max_points = 64;
   const double dts[] = {1.0 / 30, 1.0 / 60, 1.0 / 120, 1.0 / 240, 1.0 / 480, 1.0 / 1000, 1.0 / 4000, 1.0 / 16000};
   std::vector<double> naive_energy, naive_stress;
-  std::vector<int> naive_pieces, hertz_pieces;
-  double hertz_energy = 0, hertz_tc = 0;
+  std::vector<int> naive_pieces;
   for (const double dt : dts) {
     const BrokenBody naive = stability::land(body, stability::landing(body, kDropSpeed, dt), fs);
-    const BrokenBody hertz = stability::land(body, stability::landing(body, kDropSpeed), fs);  // dt is not an input
     const FractureResult<double>& rn = naive.result;
-    const FractureResult<double>& rh = hertz.result;
     naive_energy.push_back(naive.strain_energy_uncapped);
     naive_stress.push_back(rn.max_principal_stress);
     naive_pieces.push_back(rn.fractured ? static_cast<int>(rn.pieces.size()) : 1);
-    hertz_pieces.push_back(rh.fractured ? static_cast<int>(rh.pieces.size()) : 1);
-    hertz_energy = hertz.strain_energy_uncapped;
-    hertz_tc = hertz.contact_time;
-    std::printf("dt = 1/%-4.0f s: J/dt: E_S %.4e J, max stress %.3g MPa, %d pieces | Hertz t_c %.3e s: E_S %.4e J, %d pieces\n", 1 / dt,
-                naive.strain_energy_uncapped, rn.max_principal_stress / 1e6, naive_pieces.back(), hertz.contact_time,
-                hertz.strain_energy_uncapped, hertz_pieces.back());
+    std::printf("dt = 1/%-4.0f s: J/dt: E_S %.4e J, max stress %.3g MPa, %d pieces\n", 1 / dt, naive.strain_energy_uncapped,
+                rn.max_principal_stress / 1e6, naive_pieces.back());
   }
+  const BrokenBody hertz = stability::land(body, stability::landing(body, kDropSpeed), fs);
+  const int hertz_pieces = hertz.result.fractured ? static_cast<int>(hertz.result.pieces.size()) : 1;
+  std::printf("Hertz t_c %.3e s: E_S %.4e J, %d pieces\n", hertz.contact_time, hertz.strain_energy_uncapped, hertz_pieces);
   // The naive model: E_S ~ 1/dt^2 exactly (linear solve), and the outcome changes with dt.
   CHECK(naive_energy[3] / naive_energy[1] == Approx(16.0).epsilon(0.02));
   CHECK(naive_energy[5] / naive_energy[0] == Approx(std::pow(1000.0 / 30, 2)).epsilon(0.05));
   for (int k = 0; k <= 5; ++k) CHECK(naive_pieces[static_cast<size_t>(k)] == 1);  // 30 Hz to 1 kHz: never breaks
   CHECK(naive_pieces[6] >= 2);  // a 4 kHz step breaks the same landing
   CHECK(naive_stress[1] < 0.05 * body.material.tensile_strength);  // at 60 Hz the peak stress is a few percent of glass's strength
-  // The library: one outcome for every dt, and it breaks (as a 2 m drop of glass does).
-  for (const int p : hertz_pieces) CHECK(p == hertz_pieces.front());
-  CHECK(hertz_pieces.front() >= 2);
-  CHECK(hertz_tc > 1e-6);
-  CHECK(hertz_tc < 1e-3);  // far below any engine step: J / dt underestimates the force 20-300x
-  CHECK(hertz_energy > naive_energy[1]);
+  // The library's load breaks it (as a 2 m drop of glass does), with a contact time far below any
+  // engine step: J / dt underestimates the force 20-300x.
+  CHECK(hertz_pieces >= 2);
+  CHECK(hertz.contact_time > 1e-6);
+  CHECK(hertz.contact_time < 1e-3);
+  CHECK(hertz.strain_energy_uncapped > naive_energy[1]);
 }
 
 TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces' tets, bounded by the clamping", "[stability][slivers]") {
