@@ -17,6 +17,7 @@
 #include "fracture/fem/material.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
+#include "fracture/detail/statistics.hpp"
 
 namespace {
 
@@ -25,10 +26,7 @@ using Vec3 = Eigen::Vector3d;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
+using fracture::detail::median;
 
 // The thesis' structure: after every added point, every node's owner is recomputed from all
 // points and every tet is split again to get the crack area. Same points as fracture_body.

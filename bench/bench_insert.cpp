@@ -32,6 +32,7 @@
 #include "fracture/bullet/bullet_world.hpp"
 #include "fracture/bullet/convex_shape.hpp"
 #include "fracture/ode/ode_world.hpp"
+#include "fracture/detail/statistics.hpp"
 
 namespace {
 
@@ -40,10 +41,7 @@ using fracture::BodyId;
 using fracture::ConvexHull;
 using fracture::RigidBodyDesc;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using fracture::detail::median;
 
 struct Piece {
   std::vector<Vec3> cloud;

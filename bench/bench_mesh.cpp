@@ -13,13 +13,10 @@
 #include "common/json_line.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
+#include "fracture/detail/statistics.hpp"
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using fracture::detail::median;
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -50,6 +50,8 @@
 #include "fracture/sampling/rng.hpp"
 #include "fracture/world/detail/rest_frame.hpp"
 #include "fracture/world/fracture_system.hpp"
+#include "fracture/detail/fnv1a.hpp"
+#include "fracture/detail/statistics.hpp"
 
 namespace {
 
@@ -58,11 +60,7 @@ using Vec3 = Eigen::Vector3d;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using fracture::detail::median;
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
@@ -190,7 +188,7 @@ struct RainRun {
   std::map<std::string, int> unbroken_reasons;
   double register_ms = 0;        // registering every body (ms)
   fracture::BodyState first;     // the first body right after creation (consistency check)
-  std::uint64_t hash = 1469598103934665603ULL;  // of every event's pieces, in order
+  std::uint64_t hash = fracture::detail::kFnvOffset;  // of every event's pieces, in order
   std::string error;
 };
 
@@ -282,7 +280,7 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
       r.max_piece_speed = std::max(r.max_piece_speed, fastest);
       r.max_speed_ratio = std::max(r.max_speed_ratio, fastest / std::max(e.speed_change, 1e-30));
       r.dissipated += e.dissipated_energy;
-      for (int i = 0; i < 8; ++i) r.hash = (r.hash ^ ((e.hash >> (8 * i)) & 0xff)) * 1099511628211ULL;
+      r.hash = fracture::detail::fnv1a_u64(r.hash, e.hash);
     }
     for (const std::string& err : report.errors) std::fprintf(stderr, "  [%s] update error: %s\n", engine.c_str(), err.c_str());
   }

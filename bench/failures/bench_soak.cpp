@@ -33,6 +33,7 @@
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/world/fracture_system.hpp"
+#include "fracture/detail/fnv1a.hpp"
 
 namespace {
 
@@ -55,10 +56,7 @@ long status_kb(const char* field) {
   return -1;
 }
 
-std::uint64_t fnv(std::uint64_t h, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) h = (h ^ ((v >> (8 * i)) & 0xff)) * 1099511628211ULL;
-  return h;
-}
+std::uint64_t fnv(std::uint64_t h, std::uint64_t v) { return fracture::detail::fnv1a_u64(h, v); }
 
 bool finite_state(const fracture::BodyState& s) {
   return s.position.allFinite() && s.orientation.coeffs().allFinite() && s.linear_velocity.allFinite() && s.angular_velocity.allFinite();

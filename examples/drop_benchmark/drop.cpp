@@ -11,6 +11,7 @@
 #include "engine_scene.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/world/fracture_system.hpp"
+#include "fracture/detail/fnv1a.hpp"
 
 namespace drop {
 namespace {
@@ -87,7 +88,7 @@ DropResult run_drop(const DropConfig& c) {
   r.body_mass = body_mass;
 
   std::set<BodyId> family{body.value()};  // the body, or the pieces it became
-  std::uint64_t hash = 1469598103934665603ULL;
+  std::uint64_t hash = fracture::detail::kFnvOffset;
   EnergyLedger ledger;  // opened at the first fracture
   double step_ms = 0, world_ms = 0;
   std::vector<double> frame_ms;  // engine step + update(), per step
@@ -125,7 +126,7 @@ DropResult run_drop(const DropConfig& c) {
         if (p.id.valid()) family.insert(p.id), ++r.bodies_created;
       r.insert_latency_steps = std::max(r.insert_latency_steps, e.latency_steps);
       world_ms += e.ms.world;
-      for (unsigned char byte : std::string(reinterpret_cast<const char*>(&e.hash), sizeof e.hash)) hash = (hash ^ byte) * 1099511628211ULL;
+      hash = fracture::detail::fnv1a_u64(hash, e.hash);
       r.fracture_ms += e.ms.total;
       r.ms_load += e.ms.load;
       r.ms_solve += e.ms.solve;

@@ -73,7 +73,7 @@ struct DropResult {
   double max_piece_speed = 0;     ///< fastest piece at its insertion, any event, world frame (m/s)
   std::vector<std::array<double, 3>> piece_speeds;  ///< every piece: event (from 1), mass (kg), speed at insertion (m/s)
   double dissipated_energy = 0;   ///< sum over events of E_S - E_F the pieces did not receive (J; PieceSpeeds::LocalEnergy)
-  double max_energy_ratio = 0;    ///< see README: kinetic energy against what fracture gave plus potential energy lost
+  double max_energy_ratio = 0;    ///< see docs/tools.md: kinetic energy against what fracture gave plus potential energy lost
   int collision_parts = 0;        ///< convex hulls of all pieces created
   double prepare_ms = 0;          ///< meshing and factorization of the body (ms)
   double step_ms = 0;             ///< mean engine step (ms)

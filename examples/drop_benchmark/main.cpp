@@ -1,6 +1,6 @@
 // drop_benchmark: a headless drop of one breakable body onto a static ground in a real engine.
 // With no arguments it runs the embedded default scene (a 0.5 m glass spot from 2 m, Bullet,
-// 60 Hz). The last stdout line is one JSON object (see README).
+// 60 Hz). The last stdout line is one JSON object (see docs/tools.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"local", "global"}));
   std::string crack_energy = "above-strength";
   app.add_option("--crack-energy", crack_energy,
-                 "Which strain energy pays for cracks: above-strength (only what exceeds sigma_t^2 / 2E, the default) or total (all of E_S, SPEC §5)")
+                 "Which strain energy pays for cracks: above-strength (only what exceeds sigma_t^2 / 2E, the default) or total (all of E_S, SPEC §4)")
       ->check(CLI::IsMember({"above-strength", "total"}));
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;

@@ -7,14 +7,12 @@
 #include <mutex>
 #include <thread>
 
+#include "fracture/detail/statistics.hpp"
+
 namespace drop {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using fracture::detail::median;
 
 }  // namespace
 

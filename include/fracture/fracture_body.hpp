@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fracture/detail/compiled_lib.hpp"
+#include "fracture/detail/fnv1a.hpp"
 #include "fracture/detail/timing.hpp"
 #include "fracture/energy/strain_energy.hpp"
 #include "fracture/fem/mass_properties.hpp"
@@ -56,7 +57,7 @@ enum class PartitionDistance {
 /// 53, 1982, balances the fracture energy of the fragments against the energy available at
 /// failure; here that is the energy beyond what the material holds at its strength.)
 enum class CrackEnergy {
-  Total,          ///< E_S (Zheng & James 2010; SPEC §5)
+  Total,          ///< E_S (Zheng & James 2010; SPEC §4)
   AboveStrength,  ///< integral of (psi - sigma_t^2 / 2E)+ dV; E_S when there is no strength criterion
 };
 
@@ -455,11 +456,8 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
 /// FNV-1a hash of the pieces' geometry and velocities: equal results give equal hashes.
 template <class Scalar>
 std::uint64_t hash_pieces(const FractureResult<Scalar>& r) {
-  std::uint64_t h = 1469598103934665603ULL;
-  auto mix = [&](const void* data, size_t bytes) {
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  };
+  std::uint64_t h = detail::kFnvOffset;
+  auto mix = [&](const void* data, size_t bytes) { h = detail::fnv1a(h, data, bytes); };
   const size_t count = r.pieces.size();
   mix(&count, sizeof count);
   for (size_t i = 0; i < count; ++i) {

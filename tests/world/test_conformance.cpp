@@ -15,6 +15,7 @@
 #include "engine_scene.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
+#include "fracture/detail/statistics.hpp"
 
 namespace {
 
@@ -59,10 +60,7 @@ const char* known_gap(const std::string& engine, const std::string& check) {
   return nullptr;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using fracture::detail::median;
 
 }  // namespace
 
