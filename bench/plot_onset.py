@@ -8,8 +8,8 @@ thesis) and when only the energy above the strength's density does (above-streng
 import csv
 import os
 import statistics
-import sys
 
+import chart_files
 import matplotlib
 
 matplotlib.use("Agg")
@@ -23,9 +23,7 @@ def medians(rows, engine, key):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "results")
-    charts = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "charts")
+    results, charts = chart_files.directories()
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     styles = {("total", "bullet"): ("tab:red", "-"), ("total", "ode"): ("tab:red", "--"),
               ("above-strength", "bullet"): ("tab:blue", "-"), ("above-strength", "ode"): ("tab:blue", "--")}
@@ -48,11 +46,7 @@ def main():
         ax.legend(fontsize=8)
     axes[0].set_title("default 0.5 m glass spot: pieces against height")
     axes[1].set_title("pieces against toughness")
-    fig.tight_layout()
-    os.makedirs(charts, exist_ok=True)
-    path = os.path.join(charts, "onset.png")
-    fig.savefig(path, dpi=110)
-    print(f"wrote {path}")
+    chart_files.save(fig, charts, "onset.png")
 
 
 if __name__ == "__main__":

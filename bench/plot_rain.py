@@ -8,8 +8,8 @@ FractureSystem::update() (ms) against the debris alive after it, run 1 of each e
 """
 import csv
 import os
-import sys
 
+import chart_files
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,9 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "results")
-    charts = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "charts")
+    results, charts = chart_files.directories()
     with open(os.path.join(results, "rain_steps.csv"), newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["run"] == "1"]
     engines = sorted({r["engine"] for r in rows})
@@ -42,11 +40,7 @@ def main():
         ax.set_title(f"{engine}: 100 breakable glass bodies")
         ax.legend(fontsize=7, loc="upper left")
         ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    os.makedirs(charts, exist_ok=True)
-    out = os.path.join(charts, "rain_step_vs_debris.png")
-    fig.savefig(out, dpi=110)
-    print(out)
+    chart_files.save(fig, charts, "rain_step_vs_debris.png")
 
 
 if __name__ == "__main__":

@@ -8,8 +8,8 @@ speed change, weighted by count and by mass, from bench/results/piece_speeds.csv
 """
 import csv
 import os
-import sys
 
+import chart_files
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,9 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "results")
-    charts = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "charts")
+    results, charts = chart_files.directories()
     with open(os.path.join(results, "piece_speeds.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     engines = sorted({r["engine"] for r in rows})
@@ -44,11 +42,7 @@ def main():
         ax.set_title(f"{engine}: default drop (0.5 m glass spot, 2 m), seed 1")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    os.makedirs(charts, exist_ok=True)
-    path = os.path.join(charts, "piece_speeds.png")
-    fig.savefig(path, dpi=110)
-    print(f"wrote {path}")
+    chart_files.save(fig, charts, "piece_speeds.png")
 
 
 if __name__ == "__main__":
