@@ -128,9 +128,11 @@ TEST_CASE("An absurd material is refused by prepare_body, fracture_body and Frac
     fracture::FractureSystem system(world);
     fracture::BreakableDesc desc = glass_block();
     desc.material = m;
+    desc.name = "vase_03.obj";
     auto added = system.add_body(desc);
     REQUIRE_FALSE(added.ok());
     CHECK(contains(added.error().message, b.says));
+    CHECK(added.error().message.rfind("add_body('vase_03.obj'): ", 0) == 0);  // which body, first
     CHECK(world.bodies.empty());  // nothing half-made left in the World
   }
   // fracture_body reads Gc and rho (E and nu only reach it through the solved energy).

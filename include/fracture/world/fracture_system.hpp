@@ -154,7 +154,7 @@ class FractureSystem {
   /// Adds a breakable body: creates its rigid body in the World now and prepares it (now, or on
   /// the workers). Errors: bad material or fracture settings, a surface without a mesher, the
   /// mesher's and prepare_body's errors (synchronous preparation), a body the World refused.
-  Result<BodyId> add_body(const BreakableDesc& desc);
+  Result<BodyId> add_body(const BreakableDesc& desc);  // errors name the body (BreakableDesc::name)
 
   /// Runs after each engine step: see the header comment. Never throws.
   const StepReport& update() noexcept;
@@ -226,6 +226,7 @@ class FractureSystem {
     std::shared_ptr<PrepareJob> job;                 // a preparation on the workers
     std::shared_ptr<const TetMesh<double>> lazy_mesh;  // a piece's mesh, prepared when first hit hard
     std::shared_ptr<detail::SharedPreparation> ahead;  // its preparation, started on the workers after the swap
+    std::string name;  // BreakableDesc::name, and ", piece k" per generation: for its messages
     Material material;
     FractureSettings fracture;
     detail::RestFrame frame;
@@ -280,6 +281,7 @@ class FractureSystem {
                                   const std::shared_ptr<detail::SharedPreparation>& ahead,
                                   const Material& material, const PrepareSettings& prepare, const BreakInput& input, const BreakSettings& settings,
                                   ScratchPool& scratch, Executor* executor);
+  Result<BodyId> add_unnamed_body(const BreakableDesc& desc);
   ImpactInput impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed, FractureEvent& event) const;
   void settle(InFlight& f);
   void swap(InFlight& f);
@@ -421,6 +423,14 @@ FRACTURE_INLINE BodyId FractureSystem::create_rigid(const PieceShape& shape, dou
 }
 
 FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& desc) {
+  Result<BodyId> body = add_unnamed_body(desc);
+  if (body) return body;
+  std::string message = body.error().message;
+  if (message.rfind("add_body: ", 0) == 0) message.erase(0, 10);
+  return Error{body.error().code, "add_body('" + desc.name + "'): " + message};
+}
+
+FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableDesc& desc) {
   if (Status s = validate_material(desc.material); !s) return s.error();
   if (!(desc.fracture.toughness >= 0) || !std::isfinite(desc.fracture.toughness))
     return Error{ErrorCode::InvalidArgument, "add_body: fracture.toughness Gc = " + std::to_string(desc.fracture.toughness) +
@@ -438,6 +448,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
     return Error{ErrorCode::InvalidArgument, "add_body: a surface needs FractureSystemSettings::mesher (see fracture/mesh/tetrahedralize.hpp)"};
 
   Breakable b;
+  b.name = desc.name;
   b.material = desc.material;
   b.fracture = desc.fracture;
   b.friction = desc.friction;
@@ -512,7 +523,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_body(const BreakableDesc& des
       world_.destroy_body(body);
       return Error{s.error().code, "add_body: " + s.error().message};
     }
-    pending_budgets_.push_back(s.error().message);
+    pending_budgets_.push_back("'" + desc.name + "': " + s.error().message);
     return body;  // a plain rigid body
   }
   bodies_[body] = std::move(b);
@@ -557,15 +568,16 @@ FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, Result<PreparedBody<
 }
 
 // Where a failed preparation is reported.
-inline void report_preparation(const Status& s, std::vector<std::string>& budgets, std::vector<std::string>& errors) {
+inline void report_preparation(const Status& s, const std::string& name, std::vector<std::string>& budgets, std::vector<std::string>& errors) {
   if (s) return;
-  (s.error().code == ErrorCode::BudgetExceeded ? budgets : errors).push_back(s.error().message);
+  const std::string message = "'" + name + "': " + s.error().message;
+  (s.error().code == ErrorCode::BudgetExceeded ? budgets : errors).push_back(message);
 }
 
 FRACTURE_INLINE void FractureSystem::attach_finished_preparations() {
   for (auto& [id, b] : bodies_)
     if (b.job && b.job->is_done()) {
-      report_preparation(attach(b, std::move(*b.job->result)), report_.budgets, report_.errors);
+      report_preparation(attach(b, std::move(*b.job->result)), b.name, report_.budgets, report_.errors);
       b.job.reset();
       if (b.prepared) report_.prepared.push_back(id);
     }
@@ -878,7 +890,7 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   Breakable& b = found->second;
   b.breaking = false;
   if (!out.preparation) {
-    report_preparation(out.preparation, report_.budgets, report_.errors);
+    report_preparation(out.preparation, b.name, report_.budgets, report_.errors);
     b.lazy_mesh.reset();
     b.ahead.reset();
     return;
@@ -891,7 +903,7 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   if (!broken->budget.empty()) report_.budgets.push_back(broken->budget);
   if (!broken->broken) {
     if (out.prepared) {  // keep the piece's preparation for its next impact
-      report_preparation(attach(b, out.prepared), report_.budgets, report_.errors);
+      report_preparation(attach(b, out.prepared), b.name, report_.budgets, report_.errors);
       b.lazy_mesh.reset();
       b.ahead.reset();
     }
@@ -1010,6 +1022,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
     Breakable child;
     child.lazy_mesh = std::shared_ptr<const TetMesh<double>>(f.broken, &broken.result.pieces[index[k]].mesh);
     child.material = parent.material;
+    child.name = parent.name + ", piece " + std::to_string(index[k]);
     if (executor_ && settings_.prepare_pieces_ahead_min_tets > 0 && child.lazy_mesh->num_tets() >= settings_.prepare_pieces_ahead_min_tets) {
       child.ahead = std::make_shared<detail::SharedPreparation>(child.lazy_mesh, child.material, settings_.prepare);
       ahead.push_back(child.ahead);
