@@ -18,8 +18,10 @@ echo "test.sh: Release build + suite: $((t1 - t0)) s"
 # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), every test
 # but install_consumer: it builds a consumer project against the installed package with the
 # consumer's own unsanitized flags, which cannot link the sanitized libraries (the Release run
-# above covers it); and the conformance suite's second, synchronous run (workers off): the
-# sanitizers watch the threaded default run, the Release run covers both. GCC, as in Release:
+# above covers it); the conformance suite's second, synchronous run (workers off): the
+# sanitizers watch the threaded default run, the Release run covers both; and the two extra
+# pins of the reference drop (the thesis' rules, two BLAS threads), the same code as the pinned
+# drop the sanitizers do run. GCC, as in Release:
 # the same floating-point results, so the pinned hash and the chaotic drops are the same scenes
 # (Clang compiles this code 1.5x faster under the sanitizers but gives other pieces). -O1 keeps
 # the run fast enough; NDEBUG as in Release.
@@ -35,7 +37,8 @@ if [ "${FRACTURE_TEST_SANITIZE:-1}" != 0 ]; then
   export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
-  (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 -E '^install_consumer$|^fracture_tests_conformance_synchronous:')
+  (cd build-asan && ctest --output-on-failure --parallel "$jobs" --timeout 3000 \
+    -E '^install_consumer$|^fracture_tests_conformance_synchronous:|^drop:reference_hash_(thesis_rules|blas_threads)$')
   t2=$(stamp)
   echo "test.sh: sanitizer suite: $((t2 - t_built)) s"
 fi
