@@ -72,6 +72,7 @@ fracture_add_test_executable(fracture_tests_fem
   fem/test_elements.cpp
   fem/test_quasi_static.cpp
   fem/test_impact_load.cpp
+  fem/test_contact_share.cpp
   fem/test_cantilever.cpp
   solve/test_solvers.cpp
   energy/test_strain_energy.cpp
@@ -200,13 +201,15 @@ add_subdirectory(stability)
 # x86-64), so the pinned hash does not depend on the CPU or its core count. The compiler still
 # changes the last bits: the pin is GCC 12's (Release and the -O1 sanitized build); Clang 14 gives
 # other pieces.
-# Re-pinned 2026-12-22: only the strain energy above the strength's density pays for cracks
-# (CrackEnergy::AboveStrength) and pieces are held to the energy released in them
-# (PieceSpeeds::LocalEnergy), both defaults now; with the thesis' rules (--crack-energy total
-# --piece-speeds global) the drop is the scene pinned before, a9a8d9952186f4e7
-# (drop:reference_hash_thesis_rules).
-set(FRACTURE_REFERENCE_HASH cef931718b4ca814)
-set(FRACTURE_REFERENCE_HASH_THESIS_RULES a9a8d9952186f4e7)
+# Re-pinned 2026-12-22 (second time): the impact's force is shared among the body's contacts by
+# its stiffness (ContactShare::Stiffness), the impulse is the one that stops the approach, and the
+# velocities before an impact are measured in free flight; the default drop is now from 4 m (the
+# four feet share the landing: 2 m no longer breaks it). The thesis' rules (--crack-energy total
+# --piece-speeds global --contact-share engine) on the earlier 2 m scene:
+# drop:reference_hash_thesis_rules (its hash moved from a9a8d9952186f4e7 with the free-flight
+# velocities).
+set(FRACTURE_REFERENCE_HASH b34180196eff9c1a)
+set(FRACTURE_REFERENCE_HASH_THESIS_RULES a0cd158356f5b53d)
 if(TARGET drop_benchmark)
   # drop_test(name rc regex [BOUNDS "field<=value,..."] drop_benchmark arguments...)
   function(drop_test name rc regex)
@@ -216,10 +219,10 @@ if(TARGET drop_benchmark)
     set_tests_properties(drop:${name} PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott;OPENBLAS_NUM_THREADS=1")
   endfunction()
   # The swap keeps mass and momentum (to the engines' float rounding) and adds no energy beyond
-  # E_S - E_F; no piece leaves faster than twice the impact's speed change (6.38 m/s) with local energy.
+  # E_S - E_F; no piece leaves faster than twice the impact's speed change (9.22 m/s) with local energy.
   drop_test(reference_hash 0 "\"engine\": \"bullet\".*\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\""
-    BOUNDS "mass_rel_error<=1e-6,momentum_rel_error<=1e-6,max_swap_energy_excess<=1e-5,max_piece_speed<=12.76,dissipated_energy>=0,insert_latency_steps<=3")
-  drop_test(reference_hash_thesis_rules 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_THESIS_RULES}\"" --piece-speeds global --crack-energy total)
+    BOUNDS "mass_rel_error<=1e-6,momentum_rel_error<=1e-6,max_swap_energy_excess<=1e-5,max_piece_speed<=18.44,dissipated_energy>=0,insert_latency_steps<=3")
+  drop_test(reference_hash_thesis_rules 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH_THESIS_RULES}\"" --piece-speeds global --crack-energy total --contact-share engine --height 2)
   # CHOLMOD's BLAS runs on one thread whatever OPENBLAS_NUM_THREADS says (solve/blas_threads.hpp):
   # before, two BLAS threads gave other pieces.
   drop_test(reference_hash_blas_threads 0 "\"fractured\": true.*\"hash\": \"${FRACTURE_REFERENCE_HASH}\"")
@@ -236,7 +239,7 @@ if(TARGET drop_benchmark)
   get_target_property(_drop_defs drop_benchmark COMPILE_DEFINITIONS)
   if("DROP_HAS_RENDER=1" IN_LIST _drop_defs)
     set(_render_dir ${CMAKE_CURRENT_BINARY_DIR}/drop_render)
-    drop_test(render 0 "\"fractured\": true" --tets 2000 --height 3 --seconds 1.2 --render ${_render_dir} --render-size 640 360)
+    drop_test(render 0 "\"fractured\": true" --tets 2000 --height 6 --seconds 1.6 --render ${_render_dir} --render-size 640 360)
     set_tests_properties(drop:render PROPERTIES FIXTURES_SETUP drop_render)
     add_executable(drop_pictures_tests render/test_drop_pictures.cpp $<TARGET_OBJECTS:fracture_catch_main>)
     target_link_libraries(drop_pictures_tests PRIVATE Catch2::Catch2)

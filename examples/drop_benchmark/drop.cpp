@@ -61,6 +61,7 @@ DropResult run_drop(const DropConfig& c) {
     t.measure = false;
     return fracture::tetrahedralize(s, t);
   };
+  settings.load.share = c.contact_share;
   if (c.tune) c.tune(settings);
   fracture::FractureSystem system(world, settings);
   fracture::BreakableDesc desc;

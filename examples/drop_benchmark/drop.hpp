@@ -35,7 +35,7 @@ struct DropConfig {
   std::string material_name = "glass";
   fracture::Material material;
   double toughness = 0;        ///< Gc (J/m^2); 0: the material's
-  double height = 2;           ///< drop height of the body's lowest point (m)
+  double height = 4;           ///< drop height of the body's lowest point (m)
   double dt = 1.0 / 60;        ///< engine step (s)
   std::uint64_t seed = 1;
   double seconds = 2;          ///< simulated time after the release (s)
@@ -43,6 +43,7 @@ struct DropConfig {
   int max_pieces = 256;        ///< points (pieces) per event
   fracture::PieceSpeeds speeds = fracture::PieceSpeeds::LocalEnergy;  ///< how the pieces share E_S - E_F
   fracture::CrackEnergy crack_energy = fracture::CrackEnergy::AboveStrength;  ///< which strain energy pays for cracks
+  fracture::ContactShare contact_share = fracture::ContactShare::Stiffness;   ///< how simultaneous contacts share the impact's force
   int threads = -1;            ///< FractureSystemSettings::worker_threads (-1: one per hardware thread; 0: synchronous)
   fracture::Executor* executor = nullptr;  ///< FractureSystemSettings::executor (an engine's job system; overrides threads)
   /// Step at the engine's rate (sleep until each step's wall-clock time, as a game's frame loop

@@ -1,5 +1,5 @@
 // drop_benchmark: a headless drop of one breakable body onto a static ground in a real engine.
-// With no arguments it runs the embedded default scene (a 0.5 m glass spot from 2 m, Bullet,
+// With no arguments it runs the embedded default scene (a 0.5 m glass spot from 4 m, Bullet,
 // 60 Hz). The last stdout line is one JSON object (see docs/tools.md).
 #include <unistd.h>
 
@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   app.add_option("--crack-energy", crack_energy,
                  "Which strain energy pays for cracks: above-strength (only what exceeds sigma_t^2 / 2E, the default) or total (all of E_S, SPEC §4)")
       ->check(CLI::IsMember({"above-strength", "total"}));
+  std::string share = "stiffness";
+  app.add_option("--contact-share", share,
+                 "How simultaneous contacts share the impact's force: stiffness (by the body's own stiffness, the default) or engine (as the engine split the impulse)")
+      ->check(CLI::IsMember({"stiffness", "engine"}));
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;
   app.add_flag("--no-pace", no_pace, "Step as fast as possible instead of at the engine's rate (a single drop paces by default; sweeps never)");
@@ -98,6 +102,7 @@ int main(int argc, char** argv) {
   if (c.max_pieces < 2) return fail("--max-pieces must be at least 2");
   c.speeds = speeds == "global" ? fracture::PieceSpeeds::GlobalShare : fracture::PieceSpeeds::LocalEnergy;
   c.crack_energy = crack_energy == "total" ? fracture::CrackEnergy::Total : fracture::CrackEnergy::AboveStrength;
+  c.contact_share = share == "engine" ? fracture::ContactShare::Engine : fracture::ContactShare::Stiffness;
   if (c.threads < -1 || c.threads > 256) return fail("--threads must be in [-1, 256]");
   if (max_depth != -1 && (max_depth < 1 || max_depth > 8)) return fail("--max-depth must be in [1, 8]");
   if (delay < -1 || delay > 100) return fail("--delay must be in [0, 100] steps");

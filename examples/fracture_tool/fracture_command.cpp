@@ -20,7 +20,7 @@ namespace {
 
 struct FractureOptions {
   FemMeshOptions mesh;
-  std::string material, cut = "midpoint", out;
+  std::string material, cut = "midpoint", out, share = "stiffness";
   double toughness = 0;
   double strength = -1;  // < 0: the material's
   std::vector<double> point, impulse, velocity;
@@ -125,6 +125,9 @@ int run_fracture(const FractureOptions& o) {
   in.motion.angular_velocity = body->mass.inertia.ldlt().solve((projected - body->mass.center).cross(c.impulse));
 
   BreakSettings bs;
+  Result<ContactShare> share = contact_share_by_name(o.share);
+  if (!share) return report_bad_input(share.error().message);
+  bs.load.share = share.value();
   bs.cap_energy = false;  // the tool reports the solve's E_S as it is
   bs.fracture = settings;
   bs.collision_shapes = false;
@@ -188,6 +191,8 @@ void add_fracture_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--point", o->point, "Contact point X Y Z (m); projected onto the nearest surface point")->expected(3)->required();
   cmd->add_option("--impulse", o->impulse, "Impulse on the body JX JY JZ (N s)")->expected(3)->required();
   cmd->add_option("--velocity", o->velocity, "Body velocity before the impact VX VY VZ (m/s)")->expected(3);
+  cmd->add_option("--contact-share", o->share,
+                  "stiffness (default: the ground under the body is flat, every surface node close to it touches) or engine (the contact as given)");
   cmd->add_option("--seed", o->seed, "Seed of the fracture points (default 1)");
   cmd->add_option("--cut", o->cut, "Cut placement: midpoint (default) or bisector");
   cmd->add_option("--strength", o->strength, "Tensile strength (Pa) instead of the material's; 0: energy criterion only");

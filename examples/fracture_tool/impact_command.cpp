@@ -24,7 +24,7 @@ namespace {
 
 struct ImpactOptions {
   FemMeshOptions mesh;
-  std::string material, bc = "inertia-relief", mode = "linear", backend = "auto";
+  std::string material, bc = "inertia-relief", mode = "linear", backend = "auto", share = "stiffness";
   std::vector<double> point, impulse, velocity;
   double radius = 0, contact_time = 0, patch_radius = 0;
   bool radius_given = false;
@@ -38,6 +38,9 @@ int run_impact(const ImpactOptions& o) {
   Result<SolverBackend> backend = solver_backend_by_name(o.backend);
   if (!backend) return report_bad_input(backend.error().message);
   ImpactLoadSettings ls;
+  Result<ContactShare> share = contact_share_by_name(o.share);
+  if (!share) return report_bad_input(share.error().message);
+  ls.share = share.value();
   if (o.bc == "inertia-relief") {
     ls.boundary = BoundaryCondition::InertiaRelief;
     if (o.radius_given) return report_bad_input("--radius applies to --bc local-radius only");
@@ -124,6 +127,8 @@ void add_impact_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--impulse", o->impulse, "Impulse on the body JX JY JZ (N s)")->expected(3)->required();
   cmd->add_option("--velocity", o->velocity, "Body velocity before the impact VX VY VZ (m/s); default: estimated from the impulse")->expected(3);
   cmd->add_option("--bc", o->bc, "inertia-relief (default) or local-radius");
+  cmd->add_option("--contact-share", o->share,
+                  "stiffness (default: the ground under the body is flat, every surface node close to it touches) or engine (the contact as given)");
   auto* radius = cmd->add_option("--radius", o->radius, "local-radius: nodes farther than R (m) from the contact are fixed");
   cmd->add_option("--mode", o->mode, "linear (default) or corotational");
   cmd->add_option("--contact-time", o->contact_time, "Contact time (s) instead of Hertz");

@@ -65,11 +65,12 @@ if(TARGET fracture_tool)
   # Absurd scales are handled: a 0.1 mm and a 10 km cube break into closed pieces. The crack costs
   # Gc x area (~L^2) while the stored energy of a given speed change goes with the mass (~L^3): the
   # tiny glass cube needs 3e-7 N s (a 120 m/s speed change; at 2e-8 N s, E_S = 1e-9 J is below the
-  # 8e-8 J of one crack, and it rightly stays whole).
+  # 8e-8 J of one crack, and it rightly stays whole). The corner contact as given (engine share):
+  # with the stiffness share the flat ground holds the whole bottom face.
   reliability_cli_test(tool_tiny_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
-    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 3e-7 --velocity 0 0 -4 --strength 0)
+    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 3e-7 --velocity 0 0 -4 --strength 0 --contact-share engine)
   reliability_cli_test(tool_huge_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
-    fracture ${_bad}/huge_cube.obj --material glass --target-tets 2000 --point 5e3 5e3 0 --impulse 0 0 2e16 --velocity 0 0 -4 --strength 0)
+    fracture ${_bad}/huge_cube.obj --material glass --target-tets 2000 --point 5e3 5e3 0 --impulse 0 0 2e16 --velocity 0 0 -4 --strength 0 --contact-share engine)
 endif()
 if(TARGET drop_benchmark)
   # The drop scales its body to --size: sizes the engines cannot simulate are refused with the range.

@@ -68,6 +68,7 @@ TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly
     input.motion.linear_velocity = Vec3(0.3, -0.2, 1.0);  // rebounding (m/s)
     input.motion.angular_velocity = Vec3(0.3, 0.1, -0.2) / L;  // the same rim speeds at every size
     fracture::BreakSettings bs;
+    bs.load.share = fracture::ContactShare::Engine;  // the corner contact as given (a flat ground would hold the bottom face)
     bs.cap_energy = false;  // the solve's energy as it is
     bs.fracture.tensile_strength = 0;
     bs.fracture.toughness = 8.2 * L;

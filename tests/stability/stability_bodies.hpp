@@ -54,6 +54,8 @@ inline fracture::ImpactInput landing(const fracture::PreparedBody<double>& body,
 
 /// break_body on the landing `in`: the energy capped at the kinetic energy the landing removed
 /// (unless `cap` is false), the parent at rest after it (fully inelastic), as FractureSystem does.
+/// The one contact as given (ContactShare::Engine): these tests are about the stages after the
+/// load (the stiffness share would find the whole underside on the flat ground).
 inline fracture::BrokenBody land(const fracture::PreparedBody<double>& body, const fracture::ImpactInput& in,
                                  const fracture::FractureSettings& fs, bool cap = true) {
   fracture::BreakInput input;
@@ -61,6 +63,7 @@ inline fracture::BrokenBody land(const fracture::PreparedBody<double>& body, con
   input.motion.center = body.mass.center;
   input.kinetic_energy_removed = 0.5 * body.mass.mass * in.body_velocity.squaredNorm();
   fracture::BreakSettings settings;
+  settings.load.share = fracture::ContactShare::Engine;
   settings.cap_energy = cap;
   settings.fracture = fs;
   settings.collision_shapes = false;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstdlib>
 #include <functional>
@@ -32,7 +33,16 @@ fracture::FractureSystemSettings system_settings() {
   return s;
 }
 
-// A 0.3 m glass spot of about 3000 tets: quick to mesh and prepare, breaks from 2 m.
+// When a body dropped from `height` (m) lands (s).
+double landing_time(double height) { return std::sqrt(2 * height / 9.81); }
+
+// Drop heights of the glass body below: just above the height where it breaks (5-6 m, the load
+// shared by its four feet), higher, and high enough for pieces that break again. At 60 Hz ODE
+// creates energy from about 8 m (the body sinks a fifth of its size into the ground in the step
+// it lands, and the pieces are pushed out of it).
+constexpr double kBreaks = 6.5, kHigher = 10.0, kHigh = 16.0;
+
+// A 0.3 m glass spot of about 3000 tets: quick to mesh and prepare, breaks from about 5 m.
 drop::DropConfig glass_drop(const std::string& engine, double height, std::uint64_t seed = 1) {
   static const fracture::TriMesh<double> spot = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
   drop::DropConfig c;
@@ -44,30 +54,19 @@ drop::DropConfig glass_drop(const std::string& engine, double height, std::uint6
   c.seed = seed;
   c.tets = 3000;
   c.max_pieces = 48;
-  c.seconds = 1.5;
+  c.seconds = landing_time(height) + 0.9;
   c.threads = worker_threads();
   return c;
-}
-
-// Known gaps of an adapter, each open in the tracker: the check is reported (WARN), not asserted,
-// for that engine only. Keep this list short and remove an entry as soon as its case passes.
-const char* known_gap(const std::string& engine, const std::string& check) {
-  if (engine == "ode" && check == "dt at 2 m")
-    return "ODE at 240 Hz: 2 m is at glass's strength for this body, and ODE spreads the same impulse (58.7 against 57.4 N s "
-           "in Bullet) over all four feet in the first step (largest contact 25 N s; Bullet 32, ODE at 60 Hz 37), so the peak "
-           "stress is 30.5 MPa < 45 MPa and the body does not break; how a rigid body's impulse is shared by simultaneous contacts "
-           "is the engine's choice (statically indeterminate). From 3 m the counts agree (asserted below)";
-  return nullptr;
 }
 
 using fracture::detail::median;
 
 }  // namespace
 
-TEST_CASE("Conformance: a glass body dropped from 2 m breaks - from 2 cm it does not", "[conformance]") {
+TEST_CASE("Conformance: a glass body dropped from 6.5 m breaks - from 2 cm it does not", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
-  const drop::DropResult high = drop::run_drop(glass_drop(engine, 2.0));
+  const drop::DropResult high = drop::run_drop(glass_drop(engine, kBreaks));
   REQUIRE(high.error.empty());
   CHECK(high.fractured);
   CHECK(high.pieces >= 2);
@@ -92,8 +91,8 @@ TEST_CASE("Conformance: mass and momentum across the swap and no energy from the
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    drop::DropConfig c = glass_drop(engine, 2.0, seed);
-    c.seconds = 2.6;  // about 2 s after the impact at 0.64 s
+    drop::DropConfig c = glass_drop(engine, kBreaks, seed);
+    c.seconds = landing_time(kBreaks) + 2;  // 2 s after the impact
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.error.empty());
     INFO("seed " << seed << ": " << r.pieces << " pieces, mass error " << r.mass_rel_error << ", momentum error " << r.momentum_rel_error
@@ -108,14 +107,14 @@ TEST_CASE("Conformance: mass and momentum across the swap and no energy from the
 
 TEST_CASE("Conformance: the piece count does not depend on the engine's time step", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
-  const double height = GENERATE(2.0, 3.0);
+  const double height = GENERATE(kBreaks, kHigher);
   INFO(engine << ", drop from " << height << " m");
   auto median_pieces = [&](double dt) {
     std::vector<double> pieces;
-    for (std::uint64_t seed = 1; seed <= (height == 2.0 ? 10u : 5u); ++seed) {
+    for (std::uint64_t seed = 1; seed <= (height == kBreaks ? 10u : 5u); ++seed) {
       drop::DropConfig c = glass_drop(engine, height, seed);
       c.dt = dt;
-      c.seconds = 0.8 + (height - 2.0) * 0.15;  // the first impact and its events
+      c.seconds = landing_time(height) + 0.15;  // the first impact and its events
       c.tune = [](fracture::FractureSystemSettings& s) { s.max_depth = 1; };  // the first fracture only
       const drop::DropResult r = drop::run_drop(c);
       REQUIRE(r.error.empty());
@@ -126,18 +125,14 @@ TEST_CASE("Conformance: the piece count does not depend on the engine's time ste
   const double coarse = median_pieces(1.0 / 60), fine = median_pieces(1.0 / 240);
   INFO("median pieces at 60 Hz: " << coarse << ", at 240 Hz: " << fine);
   CHECK(coarse > 1);
-  if (const char* gap = known_gap(engine, height == 2.0 ? "dt at 2 m" : "dt")) {
-    WARN("known gap, not asserted: " << gap << " (measured now: " << coarse << " vs " << fine << ")");
-  } else {
-    CHECK(std::abs(coarse - fine) <= 0.25 * std::max(coarse, fine));
-  }
+  CHECK(std::abs(coarse - fine) <= 0.15 * std::max(coarse, fine));
 }
 
 TEST_CASE("Conformance: the same drop and seed give the same pieces - another seed other pieces", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
-  const drop::DropResult a = drop::run_drop(glass_drop(engine, 2.0, 7)), b = drop::run_drop(glass_drop(engine, 2.0, 7));
-  const drop::DropResult other = drop::run_drop(glass_drop(engine, 2.0, 8));
+  const drop::DropResult a = drop::run_drop(glass_drop(engine, kBreaks, 7)), b = drop::run_drop(glass_drop(engine, kBreaks, 7));
+  const drop::DropResult other = drop::run_drop(glass_drop(engine, kBreaks, 8));
   REQUIRE(a.fractured);
   CHECK(a.hash == b.hash);
   CHECK(a.pieces == b.pieces);
@@ -149,9 +144,9 @@ TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 w
   INFO(engine);
   // Few, large pieces that break again: the later events depend on the world after the first swap.
   auto drop_with = [&](std::uint64_t seed, int threads) {
-    drop::DropConfig c = glass_drop(engine, 6.0, seed);
+    drop::DropConfig c = glass_drop(engine, kHigh, seed);
     c.threads = threads;
-    c.seconds = 2.5;
+    c.seconds = landing_time(kHigh) + 1.4;
     c.max_pieces = 8;
     c.tune = [](fracture::FractureSystemSettings& s) {
       s.max_depth = 3;
@@ -198,9 +193,9 @@ TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 w
     }
     int concurrency() const override { return 3; }
   } jobs;
-  drop::DropConfig c = glass_drop(engine, 6.0, seed);
+  drop::DropConfig c = glass_drop(engine, kHigh, seed);
   c.executor = &jobs;
-  c.seconds = 2.5;
+  c.seconds = landing_time(kHigh) + 1.4;
   c.max_pieces = 8;
   c.tune = [](fracture::FractureSystemSettings& s) {
     s.max_depth = 3;
@@ -217,8 +212,8 @@ TEST_CASE("Conformance: a large piece breaks again when it hits hard", "[conform
   INFO(engine);
   int deeper = 0;
   for (std::uint64_t seed = 1; seed <= 6 && deeper == 0; ++seed) {
-    drop::DropConfig c = glass_drop(engine, 6.0, seed);
-    c.seconds = 2.5;
+    drop::DropConfig c = glass_drop(engine, kHigh, seed);
+    c.seconds = landing_time(kHigh) + 1.4;
     c.max_pieces = 8;  // few, large pieces
     c.tune = [](fracture::FractureSystemSettings& s) {
       s.max_depth = 3;
@@ -238,7 +233,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     return std::any_of(r.budgets.begin(), r.budgets.end(), [&](const std::string& b) { return b.find(what) != std::string::npos; });
   };
   SECTION("pieces per event") {
-    drop::DropConfig c = glass_drop(engine, 4.0);
+    drop::DropConfig c = glass_drop(engine, kHigher);
     c.tune = [](fracture::FractureSystemSettings& s) {
       s.max_pieces_per_event = 4;
       s.max_depth = 1;
@@ -249,22 +244,23 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     CHECK(mentions(r, "pieces per event"));
   }
   SECTION("live debris") {
-    drop::DropConfig c = glass_drop(engine, 6.0);
-    c.crack_energy = fracture::CrackEnergy::Total;  // all of E_S pays for cracks: more pieces than the budget keeps
+    drop::DropConfig c = glass_drop(engine, kHigh);
+    c.seconds = landing_time(kHigh) + 1.4;
+    c.max_pieces = 6;  // few, large pieces that break again
     c.tune = [](fracture::FractureSystemSettings& s) {
-      s.max_debris = 10;
-      s.min_breakable_size = 0.02;
+      s.max_debris = 6;
+      s.min_breakable_size = 0.05;
       s.max_depth = 4;
     };
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.fractured);
     INFO("pieces " << r.pieces << " in " << r.events << " events, bodies at the end " << r.bodies);
-    CHECK(r.pieces > 10);   // pieces keep coming ...
-    CHECK(r.bodies <= 10);  // ... the oldest make room
+    CHECK(r.pieces > 6);   // pieces keep coming ...
+    CHECK(r.bodies <= 6);  // ... the oldest make room
     CHECK(mentions(r, "debris"));
   }
   SECTION("recursion depth") {
-    drop::DropConfig c = glass_drop(engine, 6.0);
+    drop::DropConfig c = glass_drop(engine, kHigh);
     c.tune = [](fracture::FractureSystemSettings& s) {
       s.max_depth = 1;
       s.min_breakable_size = 0.0;
@@ -274,7 +270,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     CHECK(r.events == 1);
   }
   SECTION("scene tet budget") {
-    drop::DropConfig c = glass_drop(engine, 2.0);
+    drop::DropConfig c = glass_drop(engine, kBreaks);
     c.tune = [](fracture::FractureSystemSettings& s) { s.tet_budget = 500; };
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.error.empty());
@@ -399,7 +395,7 @@ TEST_CASE("Conformance: the same recorded impact gives the same pieces in every 
     const auto id = system.add_body(glass_body({0, 0, 1}, {0, 0, 0}));
     REQUIRE(id.ok());
     const fracture::PreparedBody<double>& body = *system.prepared_body(id.value());
-    // The recording: the body just after landing flat from 3 m, one contact under its lowest node.
+    // The recording: the body just after landing flat from 12 m, one contact under its lowest node.
     fracture::BodyState s;
     s.position = Eigen::Vector3d(0, 0, 1) + body.mass.center;
     const fracture::PrincipalFrame<double> frame = fracture::principal_frame<double>(body.mass.inertia);
@@ -415,7 +411,7 @@ TEST_CASE("Conformance: the same recorded impact gives the same pieces in every 
     e.inverse_mass_a = 1 / s.mass;
     e.point = Eigen::Vector3d(0, 0, 1) + body.mesh.nodes.row(lowest).transpose();
     e.normal = Eigen::Vector3d::UnitZ();
-    e.impulse = Eigen::Vector3d(0, 0, s.mass * std::sqrt(2 * 9.81 * 3.0));
+    e.impulse = Eigen::Vector3d(0, 0, s.mass * std::sqrt(2 * 9.81 * kHigher));
     replay.events = {e};
     // The impact is decided at the first step without a hit; its pieces enter insert_delay_steps later.
     for (int k = 0; k <= system.settings().insert_delay_steps; ++k) {

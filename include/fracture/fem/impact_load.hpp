@@ -1,7 +1,8 @@
 #pragma once
 // make_impact_load: nodal forces of an impact from the engine's contact impulses (SPEC §1) and
 // the boundary condition that goes with them (SPEC §2): inertia relief (default) or the
-// thesis' fixed nodes outside a radius.
+// thesis' fixed nodes outside a radius; the force shared among simultaneous contacts by the
+// body's stiffness (default) or as the engine split it.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -9,150 +10,289 @@
 #include <exception>
 #include <limits>
 #include <new>
-#include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "fracture/detail/compiled_lib.hpp"
-#include "fracture/fem/elastic_forces.hpp"
-#include "fracture/fem/hertz_contact.hpp"
+#include "fracture/fem/detail/contact_patch.hpp"
+#include "fracture/fem/detail/stiffness_share.hpp"
+#include "fracture/fem/impact_types.hpp"
 #include "fracture/fem/material.hpp"
 #include "fracture/fem/prepared_body.hpp"
 #include "fracture/result.hpp"
 
 namespace fracture {
 
-/// One contact point of an impact, in the body's rest frame (an engine adapter transforms the
-/// world-frame contact into body coordinates).
-struct Contact {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< contact point (m); projected onto the nearest surface point
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   ///< unit normal into this body; zero: minus the surface normal at the projected point
-  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  ///< impulse received by this body (N·s)
-};
-
-/// An impact on a body, as an engine reports it.
-struct ImpactInput {
-  std::vector<Contact> contacts;  ///< at least one, with a non-zero impulse in total
-  /// Velocity of the body's centre of mass relative to the other body just before the impact (m/s),
-  /// body frame. Zero (or separating): the approach speed is estimated from the impulse (see make_impact_load).
-  Eigen::Vector3d body_velocity = Eigen::Vector3d::Zero();
-  Eigen::Vector3d body_angular_velocity = Eigen::Vector3d::Zero();  ///< (rad/s) before the impact, body frame
-  double other_mass = std::numeric_limits<double>::infinity();      ///< (kg); infinity: static ground
-  std::optional<Material> other_material;  ///< the other body's E and nu; nullopt: rigid
-  double other_radius = std::numeric_limits<double>::infinity();    ///< other surface's radius of curvature at the contact (m); infinity: flat
-  double contact_time = 0;  ///< (s) > 0: used instead of the Hertz contact time
-  double patch_radius = 0;  ///< (m) > 0: used instead of the Hertz radius (still never smaller than about one surface triangle)
-};
-
-/// How the supports of the quasi-static problem are chosen.
-enum class BoundaryCondition {
-  InertiaRelief,  ///< free body: d'Alembert loads of the rigid acceleration, body's 3-2-1 support (default)
-  LocalRadius,    ///< the thesis: nodes farther than local_radius from every contact are fixed
-};
-
-/// How each contact force reaches the mesh.
-enum class LoadDistribution {
-  HertzPatch,  ///< spread over the surface nodes of the contact patch, Hertzian profile (default)
-  Point,       ///< all on the nearest surface node: the naive point load (its energy grows without bound under refinement)
-};
-
-/// Settings of make_impact_load.
-struct ImpactLoadSettings {
-  BoundaryCondition boundary = BoundaryCondition::InertiaRelief;
-  double local_radius = 0;  ///< r_coll (m) for LocalRadius: nodes farther than this from all contacts are fixed
-  LoadDistribution distribution = LoadDistribution::HertzPatch;
-  /// The patch radius is at least this many times the longest edge of the contact triangle, and
-  /// always reaches at least three surface nodes.
-  double min_patch_edges = 1.0;
-};
-
-/// Forces and supports of one quasi-static solve.
-template <class Scalar = double>
-struct NodalLoad {
-  NodalMatrix<Scalar> forces;             ///< #N by 3 external nodal forces (N), body frame
-  std::vector<int> fixed_nodes;           ///< empty: the body's 3-2-1 support; else every component of these nodes is prescribed
-  NodalMatrix<Scalar> fixed_displacements;  ///< #fixed by 3 prescribed displacements (m); empty: zero
-};
-
-/// What became of one contact.
-struct ContactPatch {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< the contact point projected onto the surface (m)
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit normal into the body
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< J / t_c (N)
-  double projection_distance = 0;  ///< distance from the given point to the surface (m)
-  double approach_speed = 0;       ///< normal approach speed used for t_c (m/s)
-  bool speed_from_impulse = false; ///< the speed was estimated as |J_n| / M* (|J| / M* when J_n = 0): no approaching velocity given
-  double effective_mass = 0;       ///< M*: the reduced mass at the contact point along the normal (kg)
-  double effective_modulus = 0;    ///< E* (Pa)
-  double radius_of_curvature = 0;  ///< the body's estimated local radius at the contact (m)
-  double effective_radius = 0;     ///< R* (m)
-  double contact_time = 0;         ///< t_c (s): Hertz, or as given
-  double hertz_radius = 0;         ///< a = (3 F R* / 4 E*)^(1/3) (m)
-  double patch_radius = 0;         ///< radius actually used (m)
-  bool patch_clamped = false;      ///< the radius was raised to reach about one triangle (>= 3 nodes)
-  int nodes = 0;                   ///< surface nodes that carry the force
-};
-
-/// The load of an impact and how it was formed.
-template <class Scalar = double>
-struct ImpactLoad {
-  NodalLoad<Scalar> load;
-  BoundaryCondition boundary = BoundaryCondition::InertiaRelief;
-  std::vector<ContactPatch> patches;
-  Eigen::Vector3d applied_force = Eigen::Vector3d::Zero();        ///< sum of the contact forces (N)
-  Eigen::Vector3d applied_moment = Eigen::Vector3d::Zero();       ///< their moment about the centre of mass (N·m)
-  Eigen::Vector3d rigid_acceleration = Eigen::Vector3d::Zero();   ///< a = F / m (m/s^2), InertiaRelief
-  Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero(); ///< alpha = I^-1 M (rad/s^2), InertiaRelief
-  double net_force_rel = 0;   ///< |sum f_i| / sum_k |F_k| of the final load
-  double net_moment_rel = 0;  ///< |sum (X_i - c) × f_i| / (sum_k |F_k| · body size)
-};
-
 namespace detail {
 
-// Area-weighted mean of angle/distance between the contact face and the faces of its one-ring;
-// see make_impact_load for the rule.
-template <class Scalar>
-double estimate_radius_of_curvature(const PreparedBody<Scalar>& body, int face, double h0) {
-  const auto& mesh = body.mesh;
-  const auto& surf = body.boundary;
-  const auto& bf = mesh.boundary_faces;
-  auto centroid = [&](int f) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) c += mesh.nodes.row(bf(f, k)).transpose().template cast<double>() / 3;
-    return c;
-  };
-  const Eigen::Vector3d n0 = surf.face_normal.row(face).transpose().template cast<double>();
-  const Eigen::Vector3d c0 = centroid(face);
-  const double flat = 0.5 * static_cast<double>(body.size);
-  double sum = 0, weight = 0;
-  for (int f = 0; f < static_cast<int>(bf.rows()); ++f) {
-    if (f == face) continue;
-    bool ring = false;
-    for (int a = 0; a < 3 && !ring; ++a)
-      for (int b = 0; b < 3; ++b) ring = ring || bf(f, a) == bf(face, b);
-    if (!ring) continue;
-    const Eigen::Vector3d d = centroid(f) - c0;
-    const double dt = (d - d.dot(n0) * n0).norm();
-    if (!(dt > 1e-3 * h0)) continue;
-    const Eigen::Vector3d nf = surf.face_normal.row(f).transpose().template cast<double>();
-    const double angle = std::atan2(nf.cross(n0).norm(), nf.dot(n0));
-    const double sign = (nf - n0).dot(d) >= 0 ? 1.0 : -1.0;  // normals spreading apart: convex
-    const double w = static_cast<double>(surf.face_area(f));
-    sum += w * sign * angle / dt;
-    weight += w;
+inline Status check_impact_input(const ImpactInput& input, const ImpactLoadSettings& settings) {
+  if (input.contacts.empty()) return Status(ErrorCode::InvalidArgument, "impact: no contacts");
+  for (size_t i = 0; i < input.contacts.size(); ++i) {
+    const Contact& c = input.contacts[i];
+    const char* bad = !c.point.allFinite() ? "point" : !c.normal.allFinite() ? "normal" : !c.impulse.allFinite() ? "impulse" : nullptr;
+    if (bad) return Status(ErrorCode::NonFiniteValue, "impact: the " + std::string(bad) + " of contact " + std::to_string(i) + " is not finite (NaN or Inf)");
   }
-  const double kappa = weight > 0 ? sum / weight : 0.0;
-  if (!(kappa > 1 / flat)) return flat;
-  return std::clamp(1 / kappa, h0, flat);
+  if (!input.body_velocity.allFinite() || !input.body_angular_velocity.allFinite())
+    return Status(ErrorCode::NonFiniteValue, "impact: the body velocity is not finite");
+  if (!(input.other_mass > 0) || std::isnan(input.other_mass)) return Status(ErrorCode::InvalidArgument, "impact: other_mass must be > 0 (kg) or infinity");
+  if (!(input.other_radius > 0) || std::isnan(input.other_radius))
+    return Status(ErrorCode::InvalidArgument, "impact: other_radius must be > 0 (m) or infinity");
+  if (!std::isfinite(input.contact_time) || input.contact_time < 0)
+    return Status(ErrorCode::InvalidArgument, "impact: contact_time must be finite and >= 0 (s; 0 = Hertz)");
+  if (!std::isfinite(input.patch_radius) || input.patch_radius < 0)
+    return Status(ErrorCode::InvalidArgument, "impact: patch_radius must be finite and >= 0 (m; 0 = Hertz)");
+  if (!(settings.min_patch_edges >= 0) || !std::isfinite(settings.min_patch_edges))
+    return Status(ErrorCode::InvalidArgument, "impact: min_patch_edges must be finite and >= 0");
+  if (settings.max_regions < 1) return Status(ErrorCode::InvalidArgument, "impact: max_regions must be >= 1");
+  if (settings.boundary == BoundaryCondition::LocalRadius && !(settings.local_radius > 0 && std::isfinite(settings.local_radius)))
+    return Status(ErrorCode::InvalidArgument, "impact: LocalRadius needs a finite local_radius > 0 (m)");
+  if (input.other_material)
+    if (Status s = validate_material(*input.other_material, "other body's material"); !s) return s;
+  double total_impulse = 0;
+  for (const Contact& c : input.contacts) total_impulse += c.impulse.norm();
+  if (!(total_impulse > 0)) return Status(ErrorCode::InvalidArgument, "impact: every contact impulse is zero");
+  return {};
 }
 
-inline bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
+// The patch of one contact (or region) whose Hertz contact is `patch`: Point's nearest node, or
+// the Hertzian patch of radius input.patch_radius or the Hertz radius of `normal_force`.
+template <class Scalar>
+Result<PatchWeights> contact_patch_weights(const PreparedBody<Scalar>& body, const ImpactInput& input, const ImpactLoadSettings& settings,
+                                           const SurfacePoint& at, double normal_force, double extent, ContactPatch& patch) {
+  if (settings.distribution == LoadDistribution::Point) {
+    patch.patch_radius = 0;
+    patch.nodes = 1;
+    return nearest_node_patch(body, at.point);
+  }
+  const double hertz = hertz_contact_radius(normal_force, patch.effective_radius, patch.effective_modulus);
+  // A region of several touching points is covered whole (its extent, plus a tenth).
+  return hertz_patch_weights(body, at, std::max(input.patch_radius > 0 ? input.patch_radius : hertz, 1.1 * extent), settings.min_patch_edges * at.edge, patch);
+}
+
+// ContactShare::Engine: each contact's impulse J_k / t_c on its own patch.
+template <class Scalar>
+Status add_engine_contacts(const PreparedBody<Scalar>& body, const ImpactInput& input, const ImpactLoadSettings& settings, const HertzInputs& h,
+                           ForceRows& f, std::vector<ContactPatch>& patches) {
+  for (const Contact& contact : input.contacts) {
+    // A contact that transmitted nothing (an engine reports the joints of a whole manifold,
+    // some of them separating) loads nothing; another contact carries the impulse (checked).
+    if (!(contact.impulse.squaredNorm() > 0)) continue;
+    Result<SurfacePoint> at = project_onto_surface(body, contact.point, contact.normal);
+    if (!at) return at.error();
+    Result<ContactPatch> patch = hertz_contact(body, input, h, at.value(), contact.impulse);
+    if (!patch) return patch.error();
+    Result<PatchWeights> weights = contact_patch_weights(body, input, settings, at.value(), normal_force_of(patch.value()), 0.0, patch.value());
+    if (!weights) return weights.error();
+    weights->add(body, patch->force, f);
+    patches.push_back(patch.value());
+  }
+  return {};
+}
+
+// The points that take part in the impact: those within delta = v t_c + a tenth of a surface
+// edge (the distance the body approaches during the contact, from the Hertz contact at the
+// foremost point, plus the mesh's tolerance) of the foremost one along the mean normal n. A
+// static counterpart is taken as flat (a floor, a wall): every surface node that close to its
+// plane touches it, whether the engine reported it or not (engines report a few points of a
+// manifold, each its own). A dynamic one touches only where the engine said: a point farther
+// back was touched later in the engine's steps (the body rolling onto it), not in this impact.
+template <class Scalar>
+Result<std::vector<SurfacePoint>> touching_points(const PreparedBody<Scalar>& body, const ImpactInput& input, const HertzInputs& h,
+                                                  const std::vector<SurfacePoint>& touched, const Eigen::Vector3d& n, const Eigen::Vector3d& J) {
+  const bool flat = std::isinf(input.other_mass);
+  SurfacePoint foremost = touched.front();
+  for (const SurfacePoint& t : touched)
+    if (t.point.dot(n) < foremost.point.dot(n)) foremost = t;
+  if (flat)
+    for (const int i : body.boundary.nodes)
+      if (rest_node(body, i).dot(n) < foremost.point.dot(n)) {
+        Result<SurfacePoint> at = project_onto_surface(body, rest_node(body, i), n);
+        if (!at) return at.error();
+        foremost = at.value();
+      }
+  Result<ContactPatch> first = hertz_contact(body, input, h, foremost, J);
+  if (!first) return first.error();
+  const double delta = first->approach_speed * first->contact_time + 0.1 * foremost.edge;
+  std::vector<SurfacePoint> points;
+  if (flat) {
+    for (const int i : body.boundary.nodes)
+      if ((rest_node(body, i) - foremost.point).dot(n) <= delta) {
+        Result<SurfacePoint> at = project_onto_surface(body, rest_node(body, i), n);
+        if (!at) return at.error();
+        points.push_back(at.value());
+      }
+  } else {
+    for (const SurfacePoint& t : touched)
+      if ((t.point - foremost.point).dot(n) <= delta) points.push_back(t);
+  }
+  return points;
+}
+
+// The impulse of the impact as the engines agree on it. Normal: the impulse that stops the
+// approach, M* v_n (the compression phase of a Hertz impact, where the stress peaks; restitution
+// only unloads), with M* the reduced mass at the contact's centre along n and v_n the approach
+// speed there; the engine's own normal impulse where no approach is given (it also holds a
+// body's restitution and an engine's soft contacts, which spread or add to it). Tangential: the
+// engine's, limited to what stops the contact's slip (Coulomb friction under an impulse can at
+// most bring the sliding to rest; Stronge, "Impact Mechanics", 2000, ch. 5): engines add their
+// own as a body pivots within a step (Bullet: a sixth of the normal impulse in a straight drop,
+// where there is no slip to stop).
+inline Eigen::Vector3d impact_impulse(const ImpactInput& input, const HertzInputs& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                                      const Eigen::Vector3d& J) {
+  const Eigen::Vector3d r = p - h.center;
+  auto effective_mass = [&](const Eigen::Vector3d& dir) {
+    const Eigen::Vector3d rd = r.cross(dir);
+    return reduced_mass(1 / (1 / h.body_mass + rd.dot(h.inertia_inverse * rd)), input.other_mass);
+  };
+  const Eigen::Vector3d v = input.body_velocity + input.body_angular_velocity.cross(r);
+  const double approach = -v.dot(n);
+  const double Jn = approach > 0 ? effective_mass(n) * approach : J.dot(n);
+  const Eigen::Vector3d slip = v - v.dot(n) * n;
+  const Eigen::Vector3d Jt = J - J.dot(n) * n;
+  const double limit = slip.squaredNorm() > 0 ? effective_mass(slip.normalized()) * slip.norm() : 0.0;
+  const double jt = Jt.norm();
+  return Jn * n + (jt > limit ? Jt * (limit / jt) : Jt);
+}
+
+// ContactShare::Stiffness: regions, one Hertz contact time, the share (see make_impact_load).
+template <class Scalar>
+Status add_stiffness_contacts(const PreparedBody<Scalar>& body, const ImpactInput& input, const ImpactLoadSettings& settings, const HertzInputs& h,
+                              ForceRows& f, ImpactLoad<Scalar>& out) {
+  std::vector<SurfacePoint> touched;
+  Eigen::Vector3d J = Eigen::Vector3d::Zero(), normal_sum = Eigen::Vector3d::Zero();
+  for (const Contact& contact : input.contacts) {
+    J += contact.impulse;
+    if (!(contact.impulse.squaredNorm() > 0)) continue;  // not touching
+    Result<SurfacePoint> at = project_onto_surface(body, contact.point, contact.normal);
+    if (!at) return at.error();
+    touched.push_back(at.value());
+    normal_sum += at->normal;
+  }
+  if (!(J.squaredNorm() > 0)) return Status(ErrorCode::InvalidArgument, "impact: the contact impulses cancel (zero total impulse)");
+  const Eigen::Vector3d n = normal_sum.squaredNorm() > 0 ? Eigen::Vector3d(normal_sum.normalized()) : touched.front().normal;
+  Result<std::vector<SurfacePoint>> points = touching_points(body, input, h, touched, n, J);
+  if (!points) return points.error();
+  std::vector<double> radii;
+  for (const SurfacePoint& t : points.value()) radii.push_back(std::max({settings.min_patch_edges * t.edge, t.edge, input.patch_radius}));
+  Result<std::vector<ContactRegion>> regions = contact_regions(body, points.value(), radii, settings.max_regions);
+  if (!regions) return regions.error();
+
+  // One Hertz contact for the whole impact, at the least-rotation point with the mean normal
+  // (the curvature of the region nearest to it), with the impulse the engines agree on there.
+  Eigen::Vector3d p = least_rotation_point(regions.value(), h.center, n, h.inertia_inverse);
+  J = impact_impulse(input, h, p, n, J);
+  p = least_rotation_point(regions.value(), h.center, J, h.inertia_inverse);
+  SurfacePoint at = regions->front().at;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (const ContactRegion& r : regions.value()) {
+    normal += r.at.normal;
+    if ((r.at.point - p).squaredNorm() < (at.point - p).squaredNorm()) at = r.at;
+  }
+  at.point = p;
+  if (normal.squaredNorm() > 0) at.normal = normal.normalized();
+  Result<ContactPatch> hertz = hertz_contact(body, input, h, at, J);
+  if (!hertz) return hertz.error();
+  const Eigen::Vector3d F = hertz->force;
+  const double share_of_force = normal_force_of(hertz.value()) / static_cast<double>(regions->size());
+
+  std::vector<PatchWeights> weights;
+  std::vector<ContactPatch> patches;
+  for (std::size_t j = 0; j < regions->size(); ++j) {
+    const SurfacePoint& q = regions.value()[j].at;
+    Result<ContactPatch> patch = hertz_contact(body, input, h, q, J);  // its curvature; force and time set below
+    if (!patch) return patch.error();
+    patch->contact_time = hertz->contact_time;
+    patch->approach_speed = hertz->approach_speed;
+    patch->speed_from_impulse = hertz->speed_from_impulse;
+    patch->hertz_radius = hertz_contact_radius(share_of_force, patch->effective_radius, h.effective_modulus);
+    patch->contacts = regions.value()[j].members;
+    Result<PatchWeights> w = contact_patch_weights(body, input, settings, q, share_of_force, regions.value()[j].extent, patch.value());
+    if (!w) return w.error();
+    weights.push_back(std::move(w.value()));
+    patches.push_back(patch.value());
+  }
+  Result<StiffnessShare> share = share_by_stiffness(body, weights, regions.value(), F);
+  if (!share) return share.error();
+  f += share->inertial;
+  for (std::size_t j = 0; j < patches.size(); ++j) {
+    if (!(share->forces[j].squaredNorm() > 0)) continue;  // dropped: pulled on
+    patches[j].force = share->forces[j];
+    weights[j].add(body, share->forces[j], f);
+    out.patches.push_back(patches[j]);
+  }
+  out.action_point = share->action_point;
+  out.share_solves = share->solves;
+  out.tensile_regions = share->tensile_regions;
+  out.applied_force = F;
+  out.applied_moment = share->moment;
+  out.rigid_acceleration = F / h.body_mass;
+  out.angular_acceleration = h.inertia_inverse * share->moment;
+  return {};
+}
+
+// LocalRadius: the nodes farther than local_radius from every contact patch.
+template <class Scalar>
+Status fix_far_nodes(const PreparedBody<Scalar>& body, const ImpactLoadSettings& settings, ImpactLoad<Scalar>& out) {
+  const int N = body.mesh.num_nodes();
+  for (int i = 0; i < N; ++i) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const ContactPatch& pt : out.patches) nearest = std::min(nearest, (rest_node(body, i) - pt.point).norm());
+    if (nearest > settings.local_radius) out.load.fixed_nodes.push_back(i);
+  }
+  const auto& fixed = out.load.fixed_nodes;
+  bool spread = false;
+  if (fixed.size() >= 3) {
+    const Eigen::Vector3d x0 = rest_node(body, fixed[0]);
+    int far = fixed[0];
+    for (const int i : fixed)
+      if ((rest_node(body, i) - x0).squaredNorm() > (rest_node(body, far) - x0).squaredNorm()) far = i;
+    const Eigen::Vector3d e = rest_node(body, far) - x0;
+    for (const int i : fixed)
+      if (e.cross(rest_node(body, i) - x0).norm() > 1e-9 * e.squaredNorm()) {
+        spread = true;
+        break;
+      }
+  }
+  if (!spread)
+    return Status(ErrorCode::InvalidArgument, "impact: LocalRadius with r_coll = " + std::to_string(settings.local_radius) + " m leaves " +
+                                                  std::to_string(fixed.size()) +
+                                                  " node(s) fixed; at least three non-collinear fixed nodes are needed (use a smaller radius)");
+  return {};
+}
+
+// Sum and moment about the centre of mass of nodal forces.
+template <class Scalar>
+std::pair<Eigen::Vector3d, Eigen::Vector3d> net_force_and_moment(const PreparedBody<Scalar>& body, const ForceRows& f) {
+  const Eigen::Vector3d c = body.mass.center.template cast<double>();
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+  for (int i = 0; i < f.rows(); ++i) {
+    const Eigen::Vector3d fi = f.row(i).transpose();
+    F += fi;
+    M += (rest_node(body, i) - c).cross(fi);
+  }
+  return {F, M};
+}
 
 }  // namespace detail
 
 /// The nodal load of `input` on `body`.
 ///
-/// Per contact k (SPEC §1): the point is projected onto the nearest surface point p_k (face f);
+/// ContactShare::Stiffness (the default with InertiaRelief; SPEC §1): the contacts with an impulse
+/// are projected onto the surface and grouped into regions (points within each other's patch
+/// radius, the closest regions merged down to max_regions). The engine's total impulse J acts on
+/// the line through the point p of the regions' hull that turns the body least
+/// (detail::least_rotation_point: Moreau's kinetic-energy projection with J given), with one
+/// Hertz contact time at p (below, with the mean normal, the curvature of the nearest region and
+/// J); F = J / t_c, M = (p - c) × F. The body carries its d'Alembert loads of F and M, and each
+/// region a Hertzian patch (radius from F over the number of regions) whose force F_j is its
+/// share by the body's stiffness: the F_j that move every patch (its weighted mean displacement)
+/// as one rigid counterpart would, with sum F_j = F and their moment M (a region pulled on is
+/// dropped; detail::share_by_stiffness: 3 solves per region, none for one region). So the share
+/// among simultaneous contacts comes from the body, not from the engine's indeterminate split.
+///
+/// ContactShare::Engine, and always with LocalRadius: per contact k (SPEC §1): the point is projected onto the nearest surface point p_k (face f);
 /// the normal n (into the body) is the given one or minus the face normal. Force F_k = J_k / t_c
 /// with the Hertz contact time t_c = 2.868 (M*^2 / (E*^2 R* v))^(1/5) (Johnson 1985, §11.4) unless
 /// input.contact_time is set. There
@@ -191,223 +331,35 @@ inline bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 /// LocalRadius, or an invalid other material; NonFiniteValue for NaN/Inf inputs.
 template <class Scalar>
 Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, const ImpactInput& input, const ImpactLoadSettings& settings = {}) {
-  using V3 = Eigen::Vector3d;
   try {
-    if (input.contacts.empty()) return Error{ErrorCode::InvalidArgument, "impact: no contacts"};
-    for (size_t i = 0; i < input.contacts.size(); ++i) {
-      const Contact& c = input.contacts[i];
-      const char* bad = !detail::finite3(c.point) ? "point" : !detail::finite3(c.normal) ? "normal" : !detail::finite3(c.impulse) ? "impulse" : nullptr;
-      if (bad)
-        return Error{ErrorCode::NonFiniteValue, "impact: the " + std::string(bad) + " of contact " + std::to_string(i) +
-                                                    " is not finite (NaN or Inf)"};
-    }
-    if (!detail::finite3(input.body_velocity) || !detail::finite3(input.body_angular_velocity))
-      return Error{ErrorCode::NonFiniteValue, "impact: the body velocity is not finite"};
-    if (!(input.other_mass > 0) || std::isnan(input.other_mass))
-      return Error{ErrorCode::InvalidArgument, "impact: other_mass must be > 0 (kg) or infinity"};
-    if (!(input.other_radius > 0) || std::isnan(input.other_radius))
-      return Error{ErrorCode::InvalidArgument, "impact: other_radius must be > 0 (m) or infinity"};
-    if (!std::isfinite(input.contact_time) || input.contact_time < 0)
-      return Error{ErrorCode::InvalidArgument, "impact: contact_time must be finite and >= 0 (s; 0 = Hertz)"};
-    if (!std::isfinite(input.patch_radius) || input.patch_radius < 0)
-      return Error{ErrorCode::InvalidArgument, "impact: patch_radius must be finite and >= 0 (m; 0 = Hertz)"};
-    if (!(settings.min_patch_edges >= 0) || !std::isfinite(settings.min_patch_edges))
-      return Error{ErrorCode::InvalidArgument, "impact: min_patch_edges must be finite and >= 0"};
-    if (settings.boundary == BoundaryCondition::LocalRadius && !(settings.local_radius > 0 && std::isfinite(settings.local_radius)))
-      return Error{ErrorCode::InvalidArgument, "impact: LocalRadius needs a finite local_radius > 0 (m)"};
-    if (input.other_material)
-      if (Status s = validate_material(*input.other_material, "other body's material"); !s) return s.error();
-    double total_impulse = 0;
-    for (const Contact& c : input.contacts) total_impulse += c.impulse.norm();
-    if (!(total_impulse > 0)) return Error{ErrorCode::InvalidArgument, "impact: every contact impulse is zero"};
-
-    const auto& mesh = body.mesh;
-    const auto& surf = body.boundary;
-    const int N = mesh.num_nodes();
-    const double m = static_cast<double>(body.mass.mass);
-    const V3 c = body.mass.center.template cast<double>();
-    const Eigen::Matrix3d I = body.mass.inertia.template cast<double>();
-    const Eigen::Matrix3d I_inv = I.inverse();
-    const double E_star = hertz_effective_modulus(body.material.youngs_modulus, body.material.poisson_ratio,
+    if (Status s = detail::check_impact_input(input, settings); !s) return s.error();
+    detail::HertzInputs h;
+    h.body_mass = static_cast<double>(body.mass.mass);
+    h.center = body.mass.center.template cast<double>();
+    h.inertia_inverse = body.mass.inertia.template cast<double>().inverse();
+    h.effective_modulus = hertz_effective_modulus(body.material.youngs_modulus, body.material.poisson_ratio,
                                                   input.other_material ? input.other_material->youngs_modulus : std::numeric_limits<double>::infinity(),
                                                   input.other_material ? input.other_material->poisson_ratio : 0.0);
-    auto X = [&](int i) -> V3 { return mesh.nodes.row(i).transpose().template cast<double>(); };
-
     ImpactLoad<Scalar> out;
     out.boundary = settings.boundary;
-    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> f = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>::Zero(N, 3);
-    double force_scale = 0;
-    for (const Contact& contact : input.contacts) {
-      // A contact that transmitted nothing (an engine reports the joints of a whole manifold,
-      // some of them separating) loads nothing; another contact carries the impulse (checked above).
-      if (!(contact.impulse.squaredNorm() > 0)) continue;
-      ContactPatch patch;
-      const auto hit = surf.tree.closest(contact.point.template cast<Scalar>());
-      if (hit.face < 0) return Error{ErrorCode::InternalError, "impact: the body has no surface"};
-      const int face = hit.face;
-      const V3 p = hit.point.template cast<double>();
-      const V3 n_out = surf.face_normal.row(face).transpose().template cast<double>();
-      const V3 n = contact.normal.squaredNorm() > 0 ? V3(contact.normal.normalized()) : V3(-n_out);
-      patch.point = p;
-      patch.normal = n;
-      patch.projection_distance = static_cast<double>(hit.distance);
-      double h0 = 0;
-      for (int k = 0; k < 3; ++k) h0 = std::max(h0, (X(mesh.boundary_faces(face, k)) - X(mesh.boundary_faces(face, (k + 1) % 3))).norm());
-
-      // Hertz: effective mass, modulus, radius, approach speed, contact time.
-      const V3 r = p - c;
-      const V3 rn = r.cross(n);
-      const double m_eff = 1 / (1 / m + rn.dot(I_inv * rn));
-      patch.effective_mass = reduced_mass(m_eff, input.other_mass);
-      patch.effective_modulus = E_star;
-      patch.radius_of_curvature = detail::estimate_radius_of_curvature(body, face, h0);
-      patch.effective_radius = hertz_effective_radius(patch.radius_of_curvature, input.other_radius);
-      const double Jn = std::abs(contact.impulse.dot(n));
-      const double v_point = -(input.body_velocity + input.body_angular_velocity.cross(r)).dot(n);
-      if (v_point > 0) {
-        patch.approach_speed = v_point;
-      } else {
-        // No approach: the impulse gives the speed scale, its normal part or, for an impulse
-        // along the surface only (friction an engine reports without a normal impulse: ODE's
-        // absolute friction limit), all of it.
-        patch.approach_speed = (Jn > 0 ? Jn : contact.impulse.norm()) / patch.effective_mass;
-        patch.speed_from_impulse = true;
-      }
-      if (input.contact_time > 0) {
-        patch.contact_time = input.contact_time;
-      } else {
-        if (!(patch.approach_speed > 0))
-          return Error{ErrorCode::InvalidArgument, "impact: a contact has no approach speed (an infinite effective mass): "
-                                                   "no Hertz contact time (set contact_time)"};
-        patch.contact_time = hertz_contact_time(patch.effective_mass, E_star, patch.effective_radius, patch.approach_speed);
-      }
-      patch.force = contact.impulse / patch.contact_time;
-      force_scale += patch.force.norm();
-      const double Fn = std::abs(patch.force.dot(n)) > 0 ? std::abs(patch.force.dot(n)) : patch.force.norm();
-      patch.hertz_radius = hertz_contact_radius(Fn, patch.effective_radius, E_star);
-
-      if (settings.distribution == LoadDistribution::Point) {
-        int best = -1;
-        double best_d = std::numeric_limits<double>::infinity();
-        for (const int i : surf.nodes) {
-          const double d = (X(i) - p).squaredNorm();
-          if (d < best_d) best_d = d, best = i;
-        }
-        f.row(best) += patch.force.transpose();
-        patch.patch_radius = 0;
-        patch.nodes = 1;
-        out.patches.push_back(patch);
-        continue;
-      }
-
-      // Patch nodes on this side of the surface, by distance.
-      double a = input.patch_radius > 0 ? input.patch_radius : patch.hertz_radius;
-      const double a_min = settings.min_patch_edges * h0;
-      if (a < a_min) a = a_min, patch.patch_clamped = true;
-      std::vector<std::pair<double, int>> candidates;  // (distance, boundary slot)
-      for (int s = 0; s < static_cast<int>(surf.nodes.size()); ++s) {
-        const V3 ns = surf.node_normal.row(s).transpose().template cast<double>();
-        if (ns.dot(n_out) <= 0) continue;
-        candidates.emplace_back((X(surf.nodes[static_cast<std::size_t>(s)]) - p).norm(), s);
-      }
-      if (candidates.size() < 3) return Error{ErrorCode::InternalError, "impact: fewer than three surface nodes face the contact"};
-      std::nth_element(candidates.begin(), candidates.begin() + 2, candidates.end());
-      const double third = std::max_element(candidates.begin(), candidates.begin() + 3)->first;
-      if (!(third < a)) a = 1.25 * third, patch.patch_clamped = true;
-      patch.patch_radius = a;
-
-      std::vector<int> nodes;
-      std::vector<double> w;
-      double W = 0;
-      V3 s_sum = V3::Zero();
-      for (const auto& cd : candidates) {
-        if (!(cd.first < a)) continue;
-        const int i = surf.nodes[static_cast<std::size_t>(cd.second)];
-        const double q = 1 - (cd.first * cd.first) / (a * a);
-        const double wi = static_cast<double>(surf.node_area(cd.second)) * std::sqrt(std::max(q, 0.0));
-        if (!(wi > 0)) continue;
-        nodes.push_back(i);
-        w.push_back(wi);
-        W += wi;
-        s_sum += wi * (X(i) - p);
-      }
-      patch.nodes = static_cast<int>(nodes.size());
-      if (patch.nodes < 3 || !(W > 0)) return Error{ErrorCode::InternalError, "impact: contact patch with fewer than three weighted nodes"};
-      // Moment correction (see the doc comment): J_c mu = -M0, lambda = (s × mu) / W.
-      Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-      for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const V3 ri = X(nodes[k]) - p;
-        J += w[k] * (ri.squaredNorm() * Eigen::Matrix3d::Identity() - ri * ri.transpose());
-      }
-      const Eigen::Matrix3d Jc = J - (s_sum.squaredNorm() * Eigen::Matrix3d::Identity() - s_sum * s_sum.transpose()) / W;
-      const V3 M0 = (s_sum / W).cross(patch.force);
-      const V3 mu = Jc.fullPivLu().solve(-M0);
-      const V3 lambda = s_sum.cross(mu) / W;
-      if (!mu.allFinite()) return Error{ErrorCode::InternalError, "impact: the contact patch nodes are collinear"};
-      for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const V3 ri = X(nodes[k]) - p;
-        f.row(nodes[k]) += (w[k] / W * patch.force + w[k] * (lambda + mu.cross(ri))).transpose();
-      }
-      out.patches.push_back(patch);
-    }
-
-    V3 F = V3::Zero(), M = V3::Zero();
-    for (int i = 0; i < N; ++i) {
-      const V3 fi = f.row(i).transpose();
-      F += fi;
-      M += (X(i) - c).cross(fi);
-    }
-    out.applied_force = F;
-    out.applied_moment = M;
-
-    if (settings.boundary == BoundaryCondition::InertiaRelief) {
-      const V3 acc = F / m, alpha = I_inv * M;
-      out.rigid_acceleration = acc;
-      out.angular_acceleration = alpha;
-      const double rho = body.material.density;
-      std::vector<V3> node_acc(static_cast<std::size_t>(N));  // the rigid acceleration of each node, once (a node is in ~20 tets)
-      for (int i = 0; i < N; ++i) node_acc[static_cast<std::size_t>(i)] = acc + alpha.cross(X(i) - c);
-      for (int t = 0; t < mesh.num_tets(); ++t) {
-        V3 abar[4], sum = V3::Zero();
-        for (int k = 0; k < 4; ++k) {
-          abar[k] = node_acc[static_cast<std::size_t>(mesh.tets(t, k))];
-          sum += abar[k];
-        }
-        const double coef = rho * static_cast<double>(body.elements.volume(t)) / 20;  // consistent mass: rho V (1 + delta_ij) / 20
-        for (int k = 0; k < 4; ++k) f.row(mesh.tets(t, k)) -= (coef * (abar[k] + sum)).transpose();
-      }
+    out.share = settings.boundary == BoundaryCondition::LocalRadius ? ContactShare::Engine : settings.share;
+    detail::ForceRows f = detail::ForceRows::Zero(body.mesh.num_nodes(), 3);
+    if (out.share == ContactShare::Stiffness) {
+      if (Status s = detail::add_stiffness_contacts(body, input, settings, h, f, out); !s) return s.error();
     } else {
-      for (int i = 0; i < N; ++i) {
-        double nearest = std::numeric_limits<double>::infinity();
-        for (const ContactPatch& pt : out.patches) nearest = std::min(nearest, (X(i) - pt.point).norm());
-        if (nearest > settings.local_radius) out.load.fixed_nodes.push_back(i);
+      if (Status s = detail::add_engine_contacts(body, input, settings, h, f, out.patches); !s) return s.error();
+      std::tie(out.applied_force, out.applied_moment) = detail::net_force_and_moment(body, f);
+      if (settings.boundary == BoundaryCondition::InertiaRelief) {
+        out.rigid_acceleration = out.applied_force / h.body_mass;
+        out.angular_acceleration = h.inertia_inverse * out.applied_moment;
+        detail::add_inertia_relief(body, out.rigid_acceleration, out.angular_acceleration, f);
+      } else if (Status s = detail::fix_far_nodes(body, settings, out); !s) {
+        return s.error();
       }
-      const auto& fixed = out.load.fixed_nodes;
-      bool spread = false;
-      if (fixed.size() >= 3) {
-        const V3 x0 = X(fixed[0]);
-        int far = fixed[0];
-        for (const int i : fixed)
-          if ((X(i) - x0).squaredNorm() > (X(far) - x0).squaredNorm()) far = i;
-        const V3 e = X(far) - x0;
-        for (const int i : fixed)
-          if (e.cross(X(i) - x0).norm() > 1e-9 * e.squaredNorm()) {
-            spread = true;
-            break;
-          }
-      }
-      if (!spread)
-        return Error{ErrorCode::InvalidArgument, "impact: LocalRadius with r_coll = " + std::to_string(settings.local_radius) + " m leaves " +
-                                                     std::to_string(fixed.size()) +
-                                                     " node(s) fixed; at least three non-collinear fixed nodes are needed (use a smaller radius)"};
     }
-
-    V3 Fnet = V3::Zero(), Mnet = V3::Zero();
-    for (int i = 0; i < N; ++i) {
-      const V3 fi = f.row(i).transpose();
-      Fnet += fi;
-      Mnet += (X(i) - c).cross(fi);
-    }
+    double force_scale = 0;
+    for (const ContactPatch& p : out.patches) force_scale += p.force.norm();
+    const auto [Fnet, Mnet] = detail::net_force_and_moment(body, f);
     out.net_force_rel = Fnet.norm() / force_scale;
     out.net_moment_rel = Mnet.norm() / (force_scale * static_cast<double>(body.size));
     out.load.forces = f.template cast<Scalar>();

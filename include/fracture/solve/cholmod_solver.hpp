@@ -44,6 +44,14 @@ class CholmodSolver final : public LinearSolver<double> {
     return {};
   }
 
+  Status solve_block(const Matrix& B, Matrix& X) const override {
+    if (!matrix_) return Status(ErrorCode::InternalError, "CHOLMOD: solve_block() before a successful factorize()");
+    if (B.rows() != matrix_->rows()) return Status(ErrorCode::InvalidArgument, "CHOLMOD: right-hand sides have the wrong size");
+    X = llt_->solve(B);
+    if (llt_->info() != Eigen::Success) return Status(ErrorCode::InternalError, "CHOLMOD: solve failed");
+    return {};
+  }
+
   SolverBackend backend() const override { return SolverBackend::Cholmod; }
 
   /// CHOLMOD's own count of the memory it holds (factor and workspace).

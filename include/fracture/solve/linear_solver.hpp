@@ -47,6 +47,7 @@ class LinearSolver {
  public:
   using SparseMatrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
   virtual ~LinearSolver() = default;
 
@@ -56,6 +57,17 @@ class LinearSolver {
   virtual Status factorize(const SparseMatrix& lower) = 0;
   /// x = A^-1 b. `report` is optional.
   virtual Status solve(const Vector& b, Vector& x, LinearSolveReport* report = nullptr) const = 0;
+  /// X = A^-1 B for several right-hand sides: column by column, unless the backend solves a
+  /// block at once (CHOLMOD: one pass over the factor, BLAS-3).
+  virtual Status solve_block(const Matrix& B, Matrix& X) const {
+    X.resize(B.rows(), B.cols());
+    Vector x;
+    for (Eigen::Index j = 0; j < B.cols(); ++j) {
+      if (Status s = solve(B.col(j), x); !s) return s;
+      X.col(j) = x;
+    }
+    return {};
+  }
   /// The backend actually used (never Auto).
   virtual SolverBackend backend() const = 0;
   /// Bytes held by the factorization (0 for an iterative solver), for memory reports.

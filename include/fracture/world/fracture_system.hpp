@@ -26,6 +26,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -91,6 +92,10 @@ struct FractureSystemSettings {
   std::optional<Material> default_other_material;
   bool cap_energy = true;  ///< SPEC §3: E_S never exceeds this body's share of the kinetic energy the collision removed
   int max_contacts = 16;   ///< contact points per impact (the strongest; weaker ones join their nearest)
+  /// An impact's velocities before it are those measured when the body last flew free (no
+  /// contact), plus gravity since, if that was at most this many steps earlier; else they are
+  /// estimated as the velocities after the impact's first step minus its impulse.
+  int free_flight_steps = 3;
   /// (s) the steps of one impact are gathered until a step without one, or for this long at most:
   /// an engine may spread a collision over several steps (ODE's soft contacts, small steps).
   double max_impact_duration = 0.05;
@@ -235,6 +240,9 @@ class FractureSystem {
     std::uint64_t group = 0;                 // sibling group of a piece (0: a registered body)
     long long tets = 0;  // counted in prepared_tets_ once prepared
     bool breaking = false;  // an impact on it is in flight: further impacts are ignored
+    // Its velocities (world) at the end of the last update() without a contact: before an impact.
+    Eigen::Vector3d last_velocity = Eigen::Vector3d::Zero(), last_angular_velocity = Eigen::Vector3d::Zero();
+    long long last_free = std::numeric_limits<long long>::min() / 2;  // update() count of those velocities
   };
   // An impact: the contacts of the consecutive steps in which a body was hit harder than resting
   // contact (an engine may spread one collision over several steps).
@@ -243,6 +251,8 @@ class FractureSystem {
     double other_inverse_mass = 0;
     double other_impulse = -1;      // |impulse| of the strongest contact with `other`
     std::vector<Contact> contacts;  // of the strongest step, rest frame of the body: impulse received, normal into it
+    std::vector<Contact> touched;   // of every step, rest frame (ContactShare::Stiffness: where the body touched)
+    Eigen::Matrix3d first_rotation = Eigen::Matrix3d::Identity();  // rest to world at the first step
     double peak = 0;                // |impulse| of that step (N s)
     Eigen::Vector3d impulse = Eigen::Vector3d::Zero();       // total, world (N s)
     Eigen::Vector3d point_sum = Eigen::Vector3d::Zero();     // world points weighted by |impulse|
@@ -275,7 +285,7 @@ class FractureSystem {
   Status attach(Breakable& b, Result<PreparedBody<double>>&& prepared);
   void attach_finished_preparations();
   void forget_removed_bodies();
-  void collect_candidates(std::vector<Candidate>& out);
+  void collect_candidates(std::vector<Candidate>& out, std::set<BodyId>& touching);
   bool decide(Candidate& c);
   static BreakOutput run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared, const std::shared_ptr<const TetMesh<double>>& lazy,
                                   const std::shared_ptr<detail::SharedPreparation>& ahead,
@@ -287,6 +297,7 @@ class FractureSystem {
   void swap(InFlight& f);
   void make_room(int count);
   void apply_debris_policy();
+  void remember_velocities(const std::set<BodyId>& touching);
   void remove_debris(BodyId id);
   std::optional<Material> material_of(BodyId id) const;
   // A piece of this size (bounding-box diagonal, m) is dust the policy keeps out of the engine.
@@ -600,26 +611,28 @@ FRACTURE_INLINE std::optional<Material> FractureSystem::material_of(BodyId id) c
   return settings_.default_other_material;
 }
 
-FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& out) {
+FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& out, std::set<BodyId>& touching) {
   using Vec3 = Eigen::Vector3d;
   const ContactEvents events = world_.contact_events();
   report_.contact_events = static_cast<int>(events.size);
   // This step's contacts per breakable body (world frame).
   struct Hit {
     std::vector<Contact> contacts;
+    std::vector<int> steps;  // the (sub)step of each contact
     Vec3 impulse = Vec3::Zero();
     BodyId other;
     double other_inverse_mass = 0, other_impulse = -1;
   };
   std::map<BodyId, Hit> hits;
   int last_step = 0;
-  auto add = [&](BodyId body, BodyId other, double other_inverse_mass, const Vec3& point, const Vec3& normal, const Vec3& impulse) {
+  auto add = [&](BodyId body, BodyId other, double other_inverse_mass, const Vec3& point, const Vec3& normal, const Vec3& impulse, int step) {
     Hit& h = hits[body];
     Contact k;
     k.point = point;
     k.normal = normal;
     k.impulse = impulse;
     h.contacts.push_back(k);
+    h.steps.push_back(step);
     h.impulse += impulse;
     if (impulse.norm() > h.other_impulse) {
       h.other_impulse = impulse.norm();
@@ -641,8 +654,8 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
       continue;
     }
     last_step = std::max(last_step, e.step);
-    if (bodies_.count(e.a)) add(e.a, e.b, e.inverse_mass_b, e.point, e.normal, e.impulse);
-    if (bodies_.count(e.b)) add(e.b, e.a, e.inverse_mass_a, e.point, -e.normal, -e.impulse);
+    if (bodies_.count(e.a)) add(e.a, e.b, e.inverse_mass_b, e.point, e.normal, e.impulse, e.step);
+    if (bodies_.count(e.b)) add(e.b, e.a, e.inverse_mass_a, e.point, -e.normal, -e.impulse, e.step);
   }
   if (bad_events > 0)
     report_.errors.push_back("contact events: " + std::to_string(bad_events) +
@@ -651,6 +664,7 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
   const double resting = settings_.resting_factor * world_.gravity().norm() * step;
 
   for (auto& [id, h] : hits) {
+    touching.insert(id);
     auto b = bodies_.find(id);
     const std::optional<BodyState> s = world_.body_state(id);
     if (b == bodies_.end() || b->second.breaking || !s || !(s->mass > 0) || !std::isfinite(s->mass)) continue;
@@ -659,14 +673,38 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
     Candidate& c = it->second;
     const Eigen::Matrix3d Rb = s->orientation.toRotationMatrix();
     const Eigen::Matrix3d R = b->second.frame.rest_to_world(*s);
+    // The pose at which the engine found a contact of (sub)step k: engines detect contacts before
+    // they integrate, so the body has since moved on by its velocity for the remaining (sub)steps.
+    auto pose_at = [&](int k) {
+      const double tau = world_.step_size() * (last_step + 1 - k);
+      BodyState p = *s;
+      p.position -= s->linear_velocity * tau;
+      const double angle = s->angular_velocity.norm() * tau;
+      if (angle > 0) p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-angle, s->angular_velocity.normalized())) * s->orientation;
+      return p;
+    };
     if (fresh) {
-      // The velocities before this step's impulses.
-      const Eigen::Matrix3d Iw_inv = Rb * s->principal_inertia.cwiseInverse().asDiagonal() * Rb.transpose();
-      Vec3 L = Vec3::Zero();
-      for (const Contact& k : h.contacts) L += (k.point - s->position).cross(k.impulse);
+      const int first = h.steps.empty() ? 0 : *std::min_element(h.steps.begin(), h.steps.end());
+      c.first_rotation = b->second.frame.rest_to_world(pose_at(first));
       c.body = id;
-      c.v0 = s->linear_velocity - h.impulse / s->mass;
-      c.w0 = s->angular_velocity - Iw_inv * L;
+      const Breakable& known = b->second;
+      const long long since_free = steps_ - known.last_free;
+      if (since_free <= settings_.free_flight_steps) {
+        // The velocities before the impact: measured in free flight (no contact at all) at most
+        // free_flight_steps updates ago, plus gravity since, until the (sub)step that found the
+        // contact. Engines' reported impulses miss part of a collision's (a first step whose
+        // impulse read as resting contact, penetration recovery), so velocity minus impulse is
+        // only the fallback (a body hit while it rested on something).
+        const double elapsed = world_.step_size() * (last_step + 1) * static_cast<double>(since_free - 1) + world_.step_size() * (first + 1);
+        c.v0 = known.last_velocity + world_.gravity() * elapsed;
+        c.w0 = known.last_angular_velocity;
+      } else {
+        const Eigen::Matrix3d Iw_inv = Rb * s->principal_inertia.cwiseInverse().asDiagonal() * Rb.transpose();
+        Vec3 L = Vec3::Zero();
+        for (std::size_t i = 0; i < h.contacts.size(); ++i) L += (h.contacts[i].point - pose_at(h.steps[i]).position).cross(h.contacts[i].impulse);
+        c.v0 = s->linear_velocity - h.impulse / s->mass;
+        c.w0 = s->angular_velocity - Iw_inv * L;
+      }
       if (h.other_inverse_mass > 0) {  // the other body received -impulse
         const std::optional<BodyState> o = h.other.valid() ? world_.body_state(h.other) : std::nullopt;
         c.other_v0 = (o ? o->linear_velocity : Vec3::Zero()) + h.impulse * h.other_inverse_mass;
@@ -685,9 +723,17 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
         c.contacts.push_back(r);
       }
     }
-    for (const Contact& k : h.contacts) {
+    for (std::size_t i = 0; i < h.contacts.size(); ++i) {
+      const Contact& k = h.contacts[i];
       c.point_sum += k.point * k.impulse.norm();
       c.weight += k.impulse.norm();
+      // Where on the body (the pose when the engine found the contact), and the counterpart's
+      // direction as the body met it (the first contact's pose: the body turns during the impact).
+      Contact r;
+      r.point = b->second.frame.to_rest(k.point, pose_at(h.steps[i]));
+      r.normal = c.first_rotation.transpose() * k.normal;
+      r.impulse = c.first_rotation.transpose() * k.impulse;
+      c.touched.push_back(r);
     }
     c.impulse += h.impulse;
     if (h.other_impulse > c.other_impulse) {
@@ -727,7 +773,10 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
 FRACTURE_INLINE ImpactInput FractureSystem::impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed,
                                                          FractureEvent& event) const {
   using Vec3 = Eigen::Vector3d;
-  std::vector<Contact>& k = c.contacts;
+  // The engine's split of the impulse (Engine): the strongest step's contacts, scaled to the
+  // whole impulse. The body's stiffness (Stiffness): every point it touched during the impact.
+  const bool touched = settings_.load.share == ContactShare::Stiffness && settings_.load.boundary == BoundaryCondition::InertiaRelief;
+  std::vector<Contact>& k = touched ? c.touched : c.contacts;
   std::stable_sort(k.begin(), k.end(), [](const Contact& x, const Contact& y) { return x.impulse.norm() > y.impulse.norm(); });
   const size_t keep = static_cast<size_t>(std::max(1, settings_.max_contacts));
   for (size_t i = keep; i < k.size(); ++i) {
@@ -760,8 +809,11 @@ FRACTURE_INLINE ImpactInput FractureSystem::impact_input(Candidate& c, const Bre
   ImpactInput in;
   in.contacts = k;
   if (c.weight > 0) event.impact_point = c.point_sum / c.weight;
-  in.body_velocity = R.transpose() * (c.v0 - c.other_v0);
-  in.body_angular_velocity = R.transpose() * c.w0;
+  // The velocities before the impact, in the frame of its contacts (Stiffness: the body's pose when
+  // the impact began).
+  const Eigen::Matrix3d R_contacts = touched ? c.first_rotation : R;
+  in.body_velocity = R_contacts.transpose() * (c.v0 - c.other_v0);
+  in.body_angular_velocity = R_contacts.transpose() * c.w0;
   in.other_mass = c.other_inverse_mass > 0 ? 1 / c.other_inverse_mass : std::numeric_limits<double>::infinity();
   in.other_material = other_material;
   return in;
@@ -1086,6 +1138,19 @@ FRACTURE_INLINE void FractureSystem::apply_debris_policy() {
   }
 }
 
+// The velocities of every breakable body in free flight (no contact this step), for the impacts
+// of the next steps.
+FRACTURE_INLINE void FractureSystem::remember_velocities(const std::set<BodyId>& touching) {
+  for (auto& [id, b] : bodies_) {
+    if (touching.count(id)) continue;
+    const std::optional<BodyState> s = world_.body_state(id);
+    if (!s) continue;
+    b.last_velocity = s->linear_velocity;
+    b.last_angular_velocity = s->angular_velocity;
+    b.last_free = steps_;
+  }
+}
+
 FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   report_ = StepReport{};
@@ -1094,7 +1159,8 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
     attach_finished_preparations();
     forget_removed_bodies();
     std::vector<Candidate> candidates;
-    collect_candidates(candidates);
+    std::set<BodyId> touching;
+    collect_candidates(candidates, touching);
     report_.impacts = static_cast<int>(candidates.size());
     int decided = 0;
     for (Candidate& c : candidates) {
@@ -1127,6 +1193,7 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
       report_.budgets.push_back("insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
                                 (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")");
     apply_debris_policy();
+    remember_velocities(touching);
   } catch (const std::exception& e) {
     report_.errors.push_back(std::string("update: ") + e.what());
   } catch (...) {
