@@ -8,7 +8,6 @@ set_target_properties(fracture_bullet PROPERTIES EXPORT_NAME bullet)
 target_include_directories(fracture_bullet PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(fracture_bullet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)  # check_hull.hpp
 target_link_libraries(fracture_bullet PUBLIC fracture::fracture fracture_detail::Bullet)
 target_compile_features(fracture_bullet PUBLIC cxx_std_17)
 

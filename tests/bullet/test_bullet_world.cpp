@@ -775,3 +775,33 @@ TEST_CASE("BulletWorld small debris passes through small debris and rests on eve
   CHECK(w->rigid_body(upper)->getBroadphaseHandle()->m_collisionFilterGroup == btBroadphaseProxy::DebrisFilter);
   CHECK(w->rigid_body(base)->getBroadphaseHandle()->m_collisionFilterGroup == btBroadphaseProxy::DefaultFilter);
 }
+
+TEST_CASE("BulletWorld last_error names the call, the body and the problem", "[bullet]") {
+  auto w = BulletWorld::make_default();
+  fracture::World& world = *w;
+  CHECK(world.last_error().empty());
+  RigidBodyDesc bad = cube_desc(0.1, 1, {0, 0, 1});
+  bad.name = "vase, piece 3";
+  bad.mass = -1;
+  CHECK_FALSE(world.create_body(bad).valid());
+  CHECK(world.last_error() == "create_body('vase, piece 3'): mass -1 kg is not positive and finite");
+  CHECK(&world.last_error() == &w->last_error());  // the same message through fracture::World
+  // Unnamed, in a batch: the call names its index.
+  std::vector<RigidBodyDesc> descs(2, cube_desc(0.1, 1, {0, 0, 1}));
+  descs[1].principal_inertia.y() = 0;
+  std::vector<BodyId> out(2);
+  w->create_bodies(descs.data(), 2, BodyId{}, out.data());
+  CHECK(out[0].valid());
+  CHECK_FALSE(out[1].valid());
+  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") &&
+                                  Catch::Contains("not positive and finite"));
+  RigidBodyDesc slippery = cube_desc(0.1, 1, {0, 0, 1});
+  slippery.friction = -0.5;
+  CHECK_FALSE(w->create_body(slippery).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("friction -0.5"));
+  // A success leaves the last message; the static helpers report theirs the same way.
+  REQUIRE(w->create_body(cube_desc(0.1, 1, {1, 0, 1})).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("friction -0.5"));
+  CHECK_FALSE(w->add_ground_plane({0, 0, 0}, 0).valid());
+  CHECK_THAT(w->last_error(), Catch::StartsWith("add_ground_plane") && Catch::Contains("normal"));
+}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fracture/ode/ode_world.hpp>
+#include <ode/ode.h>  // the tests drive ODE directly too (the adapter header does not include it)
 #include <functional>
 #include <limits>
 #include <memory>
@@ -63,6 +64,30 @@ BodyState state(const OdeWorld& w, BodyId id) {
 
 double angle_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b) * 180 / M_PI;
+}
+
+// A box as a ready hull with the vertex and face order btConvexHullComputer gave its 8 corners
+// (the adapter's hull computer until the adapter kit's Qhull replaced it): the stack of six of
+// them in the Dantzig fallback test makes ODE's LCP fail, which Qhull's order does not.
+RigidBodyDesc legacy_box_desc(const Vector3d& half, double mass, const Vector3d& position) {
+  RigidBodyDesc d = box_desc(half, mass, position);
+  const std::vector<Vector3d> corners = box_points(half);
+  fracture::ConvexHull h;
+  for (int i : {7, 3, 6, 5, 1, 2, 4, 0}) h.vertices.push_back(corners[std::size_t(i)]);
+  h.face_vertices = {1, 5, 2, 0, 2, 6, 3, 0, 3, 4, 1, 0, 4, 7, 5, 1, 5, 7, 6, 2, 6, 7, 4, 3};
+  for (int f = 0; f < 6; ++f) {
+    const Vector3d a = h.vertices[std::size_t(h.face_vertices[std::size_t(4 * f)])];
+    const Vector3d b = h.vertices[std::size_t(h.face_vertices[std::size_t(4 * f + 1)])];
+    const Vector3d c = h.vertices[std::size_t(h.face_vertices[std::size_t(4 * f + 2)])];
+    const Vector3d n = (b - a).cross(c - b).normalized();
+    h.planes.emplace_back(n.x(), n.y(), n.z(), n.dot(a));
+    h.face_offsets.push_back(4 * f);
+  }
+  h.face_offsets.push_back(24);
+  h.inner_radius = half.minCoeff();
+  d.parts.clear();
+  d.hulls = {h};
+  return d;
 }
 
 // make_default's world with auto-disable off, for tests that read the contacts of bodies resting
@@ -148,7 +173,8 @@ TEST_CASE("ode body_state reports the mass, inertia, pose and velocities given",
 
 TEST_CASE("ode a box at rest on the ground receives m g dt upwards", "[ode]") {
   auto w = never_sleeping_world();
-  REQUIRE(w->add_ground_plane());
+  const BodyId ground = w->add_ground_plane();
+  REQUIRE(ground.valid());
   const double m = 1;
   const BodyId id = w->create_body(box_desc({0.1, 0.1, 0.1}, m, {0, 0, 0.1}));
   for (int i = 0; i < 480; ++i) w->step(kDt);
@@ -160,8 +186,8 @@ TEST_CASE("ode a box at rest on the ground receives m g dt upwards", "[ode]") {
   CHECK(std::abs(J.y()) < 1e-6 * m * kG * kDt);
   CHECK(w->contact_events().size == OdeWorld::kMaxContactsPerPair);
   for (const ContactEvent& e : w->contact_events()) {
-    CHECK(e.a == id);  // the tracked body is a, the ground b
-    CHECK_FALSE(e.b.valid());
+    CHECK(e.a == id);  // the tracked body is a, the ground b (a static helper: tracked too)
+    CHECK(e.b == ground);
     CHECK(e.inverse_mass_a == Approx(1 / m));
     CHECK(e.inverse_mass_b == 0);
     CHECK(e.normal.z() == Approx(1));  // from the ground (b) towards the box (a)
@@ -209,7 +235,7 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
   const BodyId lower = w->create_body(box_desc(h, 1, {0, 0, 0.1}));
   const BodyId upper = w->create_body(box_desc(h, 1, {0.03, 0.02, 0.3}));  // off-centre on it
   // On a static ODE box too (the convex-box path).
-  REQUIRE(w->add_static_box({0.2, 0.2, 0.05}, {1, 0, 0.05}));
+  REQUIRE(w->add_static_box({0.2, 0.2, 0.05}, {1, 0, 0.05}).valid());
   const BodyId on_box = w->create_body(box_desc(h, 1, {1.05, 0, 0.2}));
   const BodyState l0 = state(*w, lower), u0 = state(*w, upper), b0 = state(*w, on_box);
   double worst_normal = 1;
@@ -233,7 +259,7 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
   w->step(kDt);
   Vector3d from_ground = Vector3d::Zero();
   for (const ContactEvent& e : w->contact_events())
-    if (e.a == lower && !e.b.valid()) from_ground += e.impulse;
+    if (e.a == lower && e.inverse_mass_b == 0) from_ground += e.impulse;
   CHECK(from_ground.z() == Approx(2 * kG * kDt).epsilon(1e-3));
 }
 
@@ -385,8 +411,9 @@ TEST_CASE("ode a user-driven loop with collide and after_step gives the same eve
   RigidBodyDesc d = box_desc({0.1, 0.15, 0.2}, 3, {0, 0, 0.5});
   d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vector3d(1, 1, 0).normalized()));
   d.angular_velocity = {0, 0, 2};
-  const BodyId a = own->create_body(d), b = user.adapter->create_body(d);
-  REQUIRE(a == b);
+  const BodyId a = own->create_body(d), b = user.adapter->create_body(d);  // (own's ground took an id first)
+  REQUIRE(a.valid());
+  REQUIRE(b.valid());
   for (int i = 0; i < 240; ++i) {
     own->step(kDt);
     user.step(kDt);
@@ -395,7 +422,8 @@ TEST_CASE("ode a user-driven loop with collide and after_step gives the same eve
   REQUIRE(e1.size > 10);
   REQUIRE(e1.size == e2.size);
   for (std::size_t i = 0; i < e1.size; ++i) {
-    CHECK(e1.data[i].a == e2.data[i].a);
+    CHECK(e1.data[i].a == a);
+    CHECK(e2.data[i].a == b);
     CHECK(e1.data[i].step == e2.data[i].step);
     CHECK((e1.data[i].impulse - e2.data[i].impulse).norm() < 1e-12);
     CHECK((e1.data[i].normal - e2.data[i].normal).norm() < 1e-12);
@@ -519,7 +547,7 @@ TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]"
   CHECK(lowest > 0);
   Vector3d from_static = Vector3d::Zero();
   for (const ContactEvent& e : w->contact_events())
-    if (!e.b.valid()) from_static += e.impulse;
+    if (e.inverse_mass_b == 0) from_static += e.impulse;
   CHECK(from_static.z() == Approx(25 * kG * kDt).epsilon(1e-3));
 }
 
@@ -575,11 +603,13 @@ TEST_CASE("ode pieces of a re-fracture in their parent's group ignore the siblin
 }
 
 TEST_CASE("ode a failed Dantzig step is redone from the saved states with consistent impulses", "[ode]") {
-  // A stack of six boxes: ODE's LCP reports "s <= 0" at its second step (measured, deterministic).
+  // A stack of six boxes (legacy_box_desc): ODE's LCP reports "s <= 0" at its second step (measured,
+  // deterministic).
   auto w = OdeWorld::make_default();
   w->add_ground_plane();
   std::vector<BodyId> ids;
-  for (int i = 0; i < 6; ++i) ids.push_back(w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0.01 * i, 0.005 * i, 0.1 + 0.2 * i})));
+  for (int i = 0; i < 6; ++i)
+    ids.push_back(w->create_body(legacy_box_desc({0.1, 0.1, 0.1}, 1, {0.01 * i, 0.005 * i, 0.1 + 0.2 * i})));
   int checked = 0;
   for (int k = 0; k < 240; ++k) {
     std::vector<BodyState> before;
@@ -601,7 +631,7 @@ TEST_CASE("ode a failed Dantzig step is redone from the saved states with consis
   w->step(kDt);
   Vector3d from_ground = Vector3d::Zero();
   for (const ContactEvent& e : w->contact_events())
-    if (!e.b.valid()) from_ground += e.impulse;
+    if (e.inverse_mass_b == 0) from_ground += e.impulse;
   CHECK(from_ground.z() == Approx(6 * kG * kDt).epsilon(1e-3));
   for (int i = 0; i < 6; ++i) CHECK(state(*w, ids[std::size_t(i)]).position.z() == Approx(0.1 + 0.2 * i).margin(1e-3));
 }
@@ -624,7 +654,7 @@ TEST_CASE("ode a block of 48 boxes is stepped with QuickStep and carries its wei
     if (s < 120) continue;
     double from_ground = 0;
     for (const ContactEvent& e : w->contact_events())
-      if (!e.b.valid()) from_ground += e.impulse.z();
+      if (e.inverse_mass_b == 0) from_ground += e.impulse.z();
     worst = std::max(worst, std::abs(from_ground / (48 * kG * kDt) - 1));
   }
   CHECK(w->contact_events().size > std::size_t(w->step_solver().max_dantzig_contacts));
@@ -752,7 +782,7 @@ TEST_CASE("ode a body from a ready hull rests at its geometric height and carrie
   Vector3d from_ground = Vector3d::Zero();
   int points = 0;
   for (const ContactEvent& e : w->contact_events())
-    if (e.a == lower && !e.b.valid()) from_ground += e.impulse, ++points;
+    if (e.a == lower && e.inverse_mass_b == 0) from_ground += e.impulse, ++points;
   CHECK(points == OdeWorld::kMaxContactsPerPair);
   CHECK(from_ground.z() == Approx(2 * m * kG * kDt).epsilon(1e-3));
   CHECK(impulse_on(*w, upper).z() == Approx(m * kG * kDt).epsilon(1e-3));
@@ -761,7 +791,7 @@ TEST_CASE("ode a body from a ready hull rests at its geometric height and carrie
 TEST_CASE("ode a ready hull and the point cloud of the same box rest at the same height", "[ode]") {
   auto w = OdeWorld::make_default();
   w->add_ground_plane();
-  REQUIRE(w->add_static_box({0.5, 0.5, 0.1}, {3, 0, 0.1}));
+  REQUIRE(w->add_static_box({0.5, 0.5, 0.1}, {3, 0, 0.1}).valid());
   const Vector3d half(0.05, 0.03, 0.02);
   const BodyId ready = w->create_body(ready_box_desc(half, 0.2, {0, 0, 0.021}));
   const BodyId cloud = w->create_body(box_desc(half, 0.2, {1, 0, 0.021}));
@@ -934,7 +964,7 @@ TEST_CASE("ode small debris passes through small debris and rests on everything 
   };
   const BodyId lower = crumb({0, 0, h}, true), upper = crumb({0.005, 0, 3 * h + 0.05}, true);
   const BodyId base = crumb({1, 0, h}, false), on_base = crumb({1.005, 0, 3 * h + 0.05}, true);
-  REQUIRE(w->add_static_box({0.1, 0.1, 0.1}, {2, 0, 0.1}));
+  REQUIRE(w->add_static_box({0.1, 0.1, 0.1}, {2, 0, 0.1}).valid());
   const BodyId on_static = crumb({2, 0.03, 0.2 + h + 0.05}, true);
   run(*w, 2.0);
   CHECK(state(*w, upper).position.z() == Approx(h).margin(1e-3));  // went through `lower` to the ground
@@ -962,7 +992,7 @@ TEST_CASE("ode a sleeping box hit from above is supported by the ground as an aw
       w->step(kDt);
       for (const ContactEvent& e : w->contact_events()) hit |= e.a == top || e.b == top;
       for (const ContactEvent& e : w->contact_events())
-        if (hit && e.a == base && !e.b.valid()) from_ground += e.impulse.z();
+        if (hit && e.a == base && e.inverse_mass_b == 0) from_ground += e.impulse.z();
       w->clear_contact_events();
       lowest = std::min(lowest, state(*w, base).position.z());
     }
@@ -974,4 +1004,76 @@ TEST_CASE("ode a sleeping box hit from above is supported by the ground as an aw
   CHECK(asleep_impulse == Approx(awake_impulse).epsilon(1e-4));  // (7.73 against 8.15 without the ground contacts)
   CHECK(asleep_lowest == Approx(awake_lowest).margin(1e-6));
   CHECK(asleep_lowest > 0.05 - 2e-3);  // (37.9 mm without them)
+}
+
+TEST_CASE("ode last_error names the call, the body and the problem", "[ode]") {
+  auto w = OdeWorld::make_default();
+  fracture::World& world = *w;
+  CHECK(world.last_error().empty());
+  RigidBodyDesc bad = box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1});
+  bad.name = "vase, piece 3";
+  bad.mass = -1;
+  CHECK_FALSE(world.create_body(bad).valid());
+  CHECK(world.last_error() == "create_body('vase, piece 3'): mass -1 kg is not positive and finite");
+  CHECK(&world.last_error() == &w->last_error());  // the same message through fracture::World
+  // Unnamed, in a batch: the call names its index.
+  std::vector<RigidBodyDesc> descs(2, box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1}));
+  descs[1].principal_inertia.y() = 0;
+  std::vector<BodyId> out(2);
+  w->create_bodies(descs.data(), 2, BodyId{}, out.data());
+  CHECK(out[0].valid());
+  CHECK_FALSE(out[1].valid());
+  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") &&
+                                  Catch::Contains("not positive and finite"));
+  // ODE's own limits on parts, in the same words.
+  RigidBodyDesc few = box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1});
+  few.name = "shard";
+  few.parts[0].resize(3);
+  CHECK_FALSE(w->create_body(few).valid());
+  CHECK(w->last_error() == "create_body('shard'): part 0: 3 points, a hull needs at least 4");
+  RigidBodyDesc flat = box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1});
+  flat.parts[0] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  CHECK_FALSE(w->create_body(flat).valid());
+  CHECK_THAT(w->last_error(), Catch::StartsWith("create_body(unnamed body): part 0:") && Catch::Contains("coplanar"));
+  // A success leaves the last message; the helpers report theirs the same way.
+  REQUIRE(w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {1, 0, 1})).valid());
+  CHECK_THAT(w->last_error(), Catch::Contains("coplanar"));
+  CHECK_FALSE(w->add_ground_plane({0, 0, 0}, 0).valid());
+  CHECK_THAT(w->last_error(), Catch::StartsWith("add_ground_plane") && Catch::Contains("normal"));
+  CHECK_FALSE(w->adopt(nullptr).valid());
+  CHECK(w->last_error() == "adopt: the body is null");
+}
+
+TEST_CASE("ode static helpers are tracked: ids, static state, events, removal", "[ode]") {
+  auto w = never_sleeping_world();
+  const BodyId ground = w->add_ground_plane();
+  const BodyId wall = w->add_static_box({0.1, 0.2, 0.3}, {2, 0, 0.3});
+  REQUIRE(ground.valid());
+  REQUIRE(wall.valid());
+  CHECK(w->body_count() == 2);
+  CHECK(w->body(ground) == nullptr);  // a geom without a body
+  CHECK(w->geom(ground) != nullptr);
+  CHECK(dGeomGetClass(w->geom(wall)) == dBoxClass);
+  for (BodyId id : {ground, wall}) {
+    const BodyState s = state(*w, id);
+    CHECK(std::isinf(s.mass));
+    CHECK(s.asleep);
+    CHECK(fracture::kinetic_energy(s) == 0);
+  }
+  CHECK(state(*w, wall).position == Vector3d(2, 0, 0.3));
+  const BodyId box = w->create_body(box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 0.1}));
+  CHECK(w->geom(box) == nullptr);
+  for (int i = 0; i < 10; ++i) w->step(kDt);
+  REQUIRE(w->contact_events().size > 0);
+  for (const ContactEvent& e : w->contact_events()) {
+    CHECK(e.a == box);
+    CHECK(e.b == ground);
+  }
+  w->destroy_body(ground);  // removes the plane: the box falls
+  CHECK_FALSE(w->body_state(ground));
+  CHECK(dSpaceGetNumGeoms(w->space()) == 2);  // the wall and the box
+  w->clear_contact_events();
+  for (int i = 0; i < 24; ++i) w->step(kDt);
+  CHECK(w->contact_events().size == 0);
+  CHECK(state(*w, box).position.z() < 0.05);
 }

@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <mutex>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include "check_hull.hpp"
+#include <fracture/world/adapter_kit/check_body_desc.hpp>
+#include <fracture/world/adapter_kit/slot_table.hpp>
 
 static_assert(sizeof(btScalar) == FRACTURE_BULLET_SCALAR_BYTES,
               "Bullet's btScalar does not match the Bullet build this adapter links (BT_USE_DOUBLE_PRECISION)");
@@ -38,26 +41,6 @@ double angular_sleeping_threshold(const BodySettings& s, double r) {
   return r > 0 ? std::max(s.angular_sleeping_threshold, s.linear_sleeping_threshold / r) : s.angular_sleeping_threshold;
 }
 
-// Why create_body must refuse `d`, nullptr when it is usable.
-const char* desc_error(const RigidBodyDesc& d) {
-  if (d.parts.empty() && d.hulls.empty()) return "no parts and no hulls";
-  for (const auto& part : d.parts) {
-    if (part.empty()) return "an empty part";
-    for (const Eigen::Vector3d& p : part)
-      if (!finite(p)) return "a point is not finite";
-  }
-  for (const ConvexHull& hull : d.hulls)
-    if (const char* why = adapter_detail::hull_error(hull)) return why;
-  if (!(d.mass > 0) || !std::isfinite(d.mass)) return "mass must be positive and finite";
-  if (!finite(d.principal_inertia) || !(d.principal_inertia.minCoeff() > 0))
-    return "principal inertia must be positive and finite";
-  if (!finite(d.position) || !finite(d.linear_velocity) || !finite(d.angular_velocity) ||
-      !d.orientation.coeffs().allFinite() || !(d.orientation.norm() > 0) || !std::isfinite(d.friction) ||
-      !std::isfinite(d.restitution))
-    return "pose, velocities, friction and restitution must be finite";
-  return nullptr;
-}
-
 // btDynamicsWorld keeps its post-tick callback protected and has no getter; a pointer to the
 // member taken through a derived class reads it (the standard, well-defined idiom).
 struct TickCallbackAccess : btDynamicsWorld {
@@ -79,9 +62,8 @@ struct OwnedWorld {  // declaration order = construction order; destroyed in rev
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 };
 
-struct Slot {
-  btRigidBody* body = nullptr;   // nullptr: free
-  std::uint32_t generation = 1;  // of the live body, or of the next one when free
+struct Slot {  // a tracked body (its id: adapter_kit::SlotTable)
+  btRigidBody* body = nullptr;
   std::uint64_t group = 0;
   // Owned resources (empty for adopted bodies); the body is destroyed first.
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // the body's shape last (after its children)
@@ -108,8 +90,7 @@ struct BulletWorld::Impl {
   BodySettings settings;
   std::string error;
 
-  std::vector<Slot> slots;
-  std::vector<std::uint32_t> free_slots;
+  adapter_kit::SlotTable<Slot> slots;
   std::unordered_map<const btCollisionObject*, std::uint32_t> slot_of;
 
   std::vector<ContactEvent> events;
@@ -137,9 +118,9 @@ struct BulletWorld::Impl {
 
   ~Impl() {
     if (!hooked) return;
-    for (Slot& s : slots)
-      if (s.body && s.owned_body) world.removeRigidBody(s.body);
-    slots.clear();
+    for (std::uint32_t i = 0; i < slots.slot_count(); ++i)
+      if (slots.live(i) && slots.at(i).owned_body) world.removeRigidBody(slots.at(i).body);
+    slots = {};
     if (TickCallbackAccess::post_tick(world) == &Impl::on_tick)
       world.setInternalTickCallback(user_tick, world.getWorldUserInfo(), false);
     std::lock_guard<std::mutex> lock(registry_mutex);
@@ -161,8 +142,12 @@ struct BulletWorld::Impl {
 
   void tick(double dt) {
     last_dt = dt;
-    collect_contacts();
-    release_separated_siblings();
+    try {  // nothing may unwind through Bullet's stepSimulation
+      collect_contacts();
+      release_separated_siblings();
+    } catch (const std::exception& e) {
+      error = std::string("step: the contacts of substep ") + std::to_string(substep) + " were lost: " + e.what();
+    }
     ++substep;
     ++ticks;
   }
@@ -172,40 +157,27 @@ struct BulletWorld::Impl {
     return {};
   }
 
-  Slot* find(BodyId id) {
-    if (!id.valid() || id.index >= slots.size()) return nullptr;
-    Slot& s = slots[id.index];
-    return s.body && s.generation == id.generation ? &s : nullptr;
-  }
-  const Slot* find(BodyId id) const { return const_cast<Impl*>(this)->find(id); }
+  Slot* find(BodyId id) { return slots.find(id); }
+  const Slot* find(BodyId id) const { return slots.find(id); }
 
-  BodyId id_of(std::uint32_t index) const { return {index, slots[index].generation}; }
+  BodyId id_of(std::uint32_t index) const { return slots.id_of(index); }
 
   BodyId track(btRigidBody* body) {
-    std::uint32_t index;
-    if (!free_slots.empty()) {
-      index = free_slots.back();
-      free_slots.pop_back();
-    } else {
-      index = std::uint32_t(slots.size());
-      slots.emplace_back();
-    }
-    slots[index].body = body;
-    slot_of.emplace(body, index);
-    return id_of(index);
+    Slot slot;
+    slot.body = body;
+    const BodyId id = slots.insert(std::move(slot));
+    slot_of.emplace(body, id.index);
+    return id;
   }
 
   void untrack(BodyId id) {
-    Slot& s = slots[id.index];
+    Slot& s = *slots.find(id);
     slot_of.erase(s.body);
     if (s.owned_body) world.removeRigidBody(s.body);
     s.owned_body.reset();  // body first, then what it referenced
     s.motion.reset();
     s.shapes.clear();
-    s.body = nullptr;
-    s.group = 0;
-    if (++s.generation == 0) s.generation = 1;  // the old id is stale from now on
-    free_slots.push_back(id.index);
+    slots.erase(id);  // the old id is stale from now on
   }
 
   BodyId add_owned(std::vector<std::unique_ptr<btCollisionShape>> shapes, const btTransform& pose, btScalar mass,
@@ -223,7 +195,7 @@ struct BulletWorld::Impl {
     else
       world.addRigidBody(body.get());
     const BodyId id = track(body.get());
-    Slot& s = slots[id.index];
+    Slot& s = *slots.find(id);
     s.shapes = std::move(shapes);
     s.motion = std::move(motion);
     s.owned_body = std::move(body);
@@ -259,7 +231,7 @@ struct BulletWorld::Impl {
                            to_bt(desc.position));
     const BodyId id = add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia),
                                 desc.friction, desc.restitution, desc.small_debris);
-    btRigidBody* body = slots[id.index].body;
+    btRigidBody* body = slots.find(id)->body;
     body->setLinearVelocity(to_bt(desc.linear_velocity));
     body->setAngularVelocity(to_bt(desc.angular_velocity));
     body->setSleepingThresholds(btScalar(settings.linear_sleeping_threshold),
@@ -272,10 +244,18 @@ struct BulletWorld::Impl {
     return id;
   }
 
+  // Checks a description (adapter_kit::check_body_desc, the message naming `call` and the body)
+  // and makes its body.
+  BodyId create_checked(const RigidBodyDesc& desc, const std::string& call) {
+    if (!hooked) return fail(error);
+    if (std::string why = adapter_kit::check_body_desc(desc, call); !why.empty()) return fail(std::move(why));
+    return create(desc);
+  }
+
   // Room for `count` more bodies in the adapter's and the world's arrays, so that a batch
   // regrows none of them (each grows geometrically: repeated small batches do not reallocate).
   void reserve(std::size_t count) {
-    grow(slots, slots.size() + count);
+    slots.reserve(count);
     if (double(slot_of.size() + count) > slot_of.max_load_factor() * double(slot_of.bucket_count()))
       slot_of.reserve(2 * (slot_of.size() + count));
     grow(world.getCollisionObjectArray(), std::size_t(world.getNumCollisionObjects()) + count);
@@ -293,7 +273,7 @@ struct BulletWorld::Impl {
   // substep enlarges them by the contact threshold t): one broadphase query of the new body's
   // AABB grown by 2t finds those whose AABBs, grown by t, overlap its own grown by t.
   void add_to_group(BodyId id, std::uint64_t g) {
-    Slot& s = slots[id.index];
+    Slot& s = *slots.find(id);
     s.group = g;
     Group& group = groups[g];
     if (group.live++ == 0) group.birth_tick = ticks;
@@ -306,9 +286,9 @@ struct BulletWorld::Impl {
       Siblings(Impl& i, BodyId b, std::uint64_t group) : impl(i), id(b), g(group) {}
       bool process(const btBroadphaseProxy* q) override {
         const std::uint32_t index = impl.slot_index(static_cast<const btCollisionObject*>(q->m_clientObject));
-        if (index == kNone || index == id.index || impl.slots[index].group != g) return true;
+        if (index == kNone || index == id.index || impl.slots.at(index).group != g) return true;
         if (!TestAabbAgainstAabb2(lo, hi, q->m_aabbMin, q->m_aabbMax)) return true;  // the tree's boxes are fatter
-        impl.slots[id.index].body->setIgnoreCollisionCheck(impl.slots[index].body, true);
+        impl.slots.at(id.index).body->setIgnoreCollisionCheck(impl.slots.at(index).body, true);
         impl.blocked.push_back({impl.id_of(index), id});
         return true;
       }
@@ -480,17 +460,12 @@ const BodySettings& BulletWorld::body_settings() const { return impl_->settings;
 void BulletWorld::set_body_settings(const BodySettings& settings) { impl_->settings = settings; }
 const std::string& BulletWorld::last_error() const { return impl_->error; }
 
-BodyId BulletWorld::create_body(const RigidBodyDesc& desc) {
-  Impl& s = *impl_;
-  if (!s.hooked) return s.fail(s.error);
-  if (const char* why = desc_error(desc)) return s.fail(std::string("create_body: ") + why);
-  return s.create(desc);
-}
+BodyId BulletWorld::create_body(const RigidBodyDesc& desc) { return impl_->create_checked(desc, "create_body"); }
 
 void BulletWorld::create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) {
   destroy_body(remove);
   impl_->reserve(count);
-  for (std::size_t i = 0; i < count; ++i) out[i] = create_body(descs[i]);
+  for (std::size_t i = 0; i < count; ++i) out[i] = impl_->create_checked(descs[i], "create_bodies[" + std::to_string(i) + "]");
 }
 
 double BulletWorld::collision_margin() const { return impl_->settings.hull.margin; }

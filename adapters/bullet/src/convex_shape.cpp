@@ -4,6 +4,7 @@
 #include <LinearMath/btConvexHullComputer.h>
 
 #include <Eigen/Geometry>
+#include <fracture/world/adapter_kit/support_points.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -46,25 +47,6 @@ double inner_distance(const btConvexHullComputer& hull, const Vector3d& p) {
   return hull.faces.size() > 0 ? d : 0.0;
 }
 
-// The support vertices of `v` in n directions spread evenly over the sphere
-// (a Fibonacci lattice): at most n distinct vertices, all vertices of the hull of v.
-std::vector<Vector3d> support_vertices(const std::vector<Vector3d>& v, int n) {
-  std::vector<char> taken(v.size(), 0);
-  const double golden_angle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z), phi = golden_angle * i;
-    const Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < v.size(); ++k)
-      if (d.dot(v[k]) > d.dot(v[best])) best = k;
-    taken[best] = 1;
-  }
-  std::vector<Vector3d> out;
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (taken[k]) out.push_back(v[k]);
-  return out;
-}
-
 std::vector<Vector3d> vertices_of(const btConvexHullComputer& hull) {
   std::vector<Vector3d> out(std::size_t(hull.vertices.size()));
   for (int i = 0; i < hull.vertices.size(); ++i) out[std::size_t(i)] = to_eigen(hull.vertices[i]);
@@ -84,7 +66,7 @@ ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& 
   out.hull_vertices = int(input.size());
   // Bullet's shrink costs about 10 us per vertex and multiplies the vertices (each vertex where
   // more than 3 faces meet splits), so it gets at most max_vertices of them.
-  if (int(input.size()) > max_vertices) input = support_vertices(input, max_vertices);
+  if (int(input.size()) > max_vertices) input = adapter_kit::support_points(input, max_vertices);
   // The shrink is clamped by Bullet to inner_radius_fraction × (distance from the hull's volume
   // centroid to its nearest face); it returns the amount actually applied, which is the margin.
   const double margin = std::max(0.0, settings.margin);
@@ -100,7 +82,7 @@ ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& 
   }
   out.vertices = vertices_of(hull);
   if (!out.degenerate && int(out.vertices.size()) > max_vertices) {
-    out.vertices = support_vertices(out.vertices, max_vertices);
+    out.vertices = adapter_kit::support_points(out.vertices, max_vertices);
     hull.compute(out.vertices[0].data(), stride, int(out.vertices.size()), 0, 0);  // its faces
     out.vertices = vertices_of(hull);
   }

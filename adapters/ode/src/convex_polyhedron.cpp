@@ -1,8 +1,7 @@
 #include "convex_polyhedron.hpp"
 
-#include <LinearMath/btConvexHullComputer.h>
-
-#include "check_hull.hpp"
+#include <fracture/world/adapter_kit/check_hull.hpp>
+#include <fracture/world/adapter_kit/point_hull.hpp>
 
 #include <algorithm>
 #include <array>
@@ -80,122 +79,16 @@ ConvexPolyhedron make_unit_box() {
 
 }  // namespace
 
-namespace {
-
-// The hull vertex furthest along each of `count` directions spread over the sphere (golden-angle
-// spiral): the hull of these keeps the extremes in every direction.
-std::vector<Eigen::Vector3d> extremes(const btConvexHullComputer& hull, const std::vector<Eigen::Vector3d>& cloud,
-                                      unsigned count) {
-  const double golden = M_PI * (3 - std::sqrt(5.0));
-  std::vector<int> chosen;
-  for (unsigned k = 0; k < count; ++k) {
-    const double z = 1 - (2 * k + 1.0) / count, r = std::sqrt(1 - z * z);
-    const Eigen::Vector3d dir(r * std::cos(golden * k), r * std::sin(golden * k), z);
-    int best = hull.original_vertex_index[0];
-    for (int v = 1; v < hull.vertices.size(); ++v)
-      if (cloud[std::size_t(hull.original_vertex_index[v])].dot(dir) > cloud[std::size_t(best)].dot(dir))
-        best = hull.original_vertex_index[v];
-    chosen.push_back(best);
-  }
-  std::sort(chosen.begin(), chosen.end());
-  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-  std::vector<Eigen::Vector3d> kept;
-  for (int i : chosen) kept.push_back(cloud[std::size_t(i)]);
-  return kept;
-}
-
-// Faces with no area in the exact coordinates: the hull computer works on a rounded integer grid,
-// so points of `source` that are collinear (a straight crack edge) or coincident can come out as a
-// sliver face. Marks every vertex of such a face but the two furthest apart (the others lie on
-// the segment between them, so dropping them leaves the hull unchanged); false when a sliver is
-// not that thin.
-bool mark_slivers(const ConvexPolyhedron& p, double extent, std::vector<char>& drop) {
-  for (unsigned f = 0; f < p.face_count(); ++f) {
-    const unsigned n = p.face_size(f);
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    for (unsigned k = 0; k < n; ++k) normal += p.vertex(p.face_vertex(f, k)).cross(p.vertex(p.face_vertex(f, (k + 1) % n)));
-    if (normal.norm() > kSliverArea * extent * extent) continue;
-    unsigned a = 0, b = 0;
-    double far = -1;
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = i + 1; j < n; ++j) {
-        const double d = (p.vertex(p.face_vertex(f, i)) - p.vertex(p.face_vertex(f, j))).norm();
-        if (d > far) far = d, a = i, b = j;
-      }
-    const Eigen::Vector3d pa = p.vertex(p.face_vertex(f, a)), ab = p.vertex(p.face_vertex(f, b)) - pa;
-    for (unsigned k = 0; k < n; ++k) {
-      if (k == a || k == b) continue;
-      const Eigen::Vector3d x = p.vertex(p.face_vertex(f, k)) - pa;
-      const double t = ab.squaredNorm() > 0 ? std::clamp(x.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((x - t * ab).norm() > 1e-6 * extent) return false;
-      drop[p.face_vertex(f, k)] = 1;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
-std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre,
-                                                 unsigned max_vertices) {
-  if (cloud.size() < 4) return std::nullopt;
-  for (const auto& x : cloud)
-    if (!x.allFinite()) return std::nullopt;
-  std::vector<Eigen::Vector3d> source = cloud;
-  btConvexHullComputer hull;
-  for (int attempt = 0; attempt < 8; ++attempt) {
-    hull.compute(source[0].data(), int(sizeof(Eigen::Vector3d)), int(source.size()), 0, 0);
-    if (hull.original_vertex_index.size() != hull.vertices.size()) return std::nullopt;
-    if (unsigned(hull.vertices.size()) > max_vertices) {
-      source = extremes(hull, source, max_vertices);
-      if (source.size() < 4) return std::nullopt;
-      continue;
-    }
-    const int vertices = hull.vertices.size(), faces = hull.faces.size();
-    if (vertices < 4 || faces < 4) return std::nullopt;
-
-    // The caller's exact points, re-centred on their mean.
-    auto point = [&](int v) -> const Eigen::Vector3d& { return source[std::size_t(hull.original_vertex_index[v])]; };
-    centre.setZero();
-    for (int v = 0; v < vertices; ++v) centre += point(v);
-    centre /= vertices;
-    ConvexPolyhedron p;
-    double extent = 0;
-    for (int v = 0; v < vertices; ++v) {
-      const Eigen::Vector3d x = point(v) - centre;
-      extent = std::max(extent, x.norm());
-      p.points.insert(p.points.end(), {x.x(), x.y(), x.z()});
-    }
-    for (int f = 0; f < faces; ++f) {
-      const std::size_t count_at = p.polygons.size();
-      p.polygons.push_back(0);
-      const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
-      const btConvexHullComputer::Edge* e = first;
-      do {
-        p.polygons.push_back(unsigned(e->getTargetVertex()));
-        e = e->getNextEdgeOfFace();
-      } while (e != first && p.polygons.size() - count_at <= std::size_t(vertices));
-      p.polygons[count_at] = unsigned(p.polygons.size() - count_at - 1);
-      if (p.polygons[count_at] < 3) return std::nullopt;
-      p.face_start.push_back(unsigned(count_at));
-    }
-    std::vector<char> drop(std::size_t(vertices), 0);
-    if (!mark_slivers(p, extent, drop)) return std::nullopt;
-    if (std::find(drop.begin(), drop.end(), 1) == drop.end()) {
-      if (!finish(p, extent)) return std::nullopt;
-      return p;
-    }
-    std::vector<Eigen::Vector3d> kept;  // the hull's vertices without the slivers' extra points
-    for (int v = 0; v < vertices; ++v)
-      if (!drop[std::size_t(v)]) kept.push_back(point(v));
-    if (kept.size() < 4) return std::nullopt;
-    source = std::move(kept);
-  }
-  return std::nullopt;
+std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out,
+                             Eigen::Vector3d& centre) {
+  const Result<ConvexHull> hull = adapter_kit::point_hull(cloud, int(max_vertices));
+  if (!hull) return hull.error().message;
+  const char* why = make_convex_polyhedron(hull.value(), out, centre);
+  return why ? why : "";
 }
 
 const char* make_convex_polyhedron(const ConvexHull& hull, ConvexPolyhedron& p, Eigen::Vector3d& centre) {
-  if (const char* why = adapter_detail::hull_error(hull)) return why;
+  if (const char* why = adapter_kit::hull_error(hull)) return why;
   centre.setZero();
   for (const Eigen::Vector3d& v : hull.vertices) centre += v;
   centre /= double(hull.num_vertices());

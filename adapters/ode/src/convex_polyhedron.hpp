@@ -1,14 +1,14 @@
 #pragma once
 // A convex polyhedron in the layout dCreateConvex reads, plus the edge list the contact
-// generator (convex_contact.hpp) needs. Built from a point cloud (Bullet's btConvexHullComputer
-// gives the topology), from a ready hull (fracture/world/convex_hull.hpp, copied), or from a box.
+// generator (convex_contact.hpp) needs. Built from a point cloud (through the adapter kit's
+// point_hull, Qhull), from a ready hull (fracture/world/convex_hull.hpp, copied), or from a box.
 
 #include <fracture/world/convex_hull.hpp>
 #include <ode/ode.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <optional>
+#include <string>
 #include <vector>
 
 namespace fracture::ode::detail {
@@ -36,20 +36,17 @@ struct ConvexPolyhedron {
   unsigned face_vertex(unsigned f, unsigned k) const { return polygons[face_start[f] + 1 + k]; }
 };
 
-/// The convex hull of a point cloud, re-centred on the mean of its vertices: `centre` receives
-/// that mean in the cloud's frame (the geom's offset). A hull with more than max_vertices
-/// vertices is replaced by the hull of its furthest vertices along max_vertices directions spread
-/// over the sphere (it lies inside the exact hull; contact generation costs grow with the product
-/// of the two hulls' edge counts). Points that only make sliver faces (collinear along a hull
-/// edge, or coincident) are dropped. nullopt for fewer than 4 points, non-finite points, or a flat
-/// or degenerate hull.
-std::optional<ConvexPolyhedron> make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, Eigen::Vector3d& centre,
-                                                 unsigned max_vertices);
+/// The polyhedron of the hull of a point cloud (adapter_kit::point_hull: Qhull, reduced to at
+/// most max_vertices support points when larger), re-centred on the mean of its vertices as
+/// make_convex_polyhedron does (`centre` receives that mean, the geom's offset). "" or why not:
+/// fewer than 4 points, a non-finite point, a flat or degenerate set, qhull's error.
+std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out,
+                             Eigen::Vector3d& centre);
 
 /// The polyhedron of a ready hull as given (no hull computation): its vertices, planes and faces,
 /// re-centred on the mean of its vertices (`centre` receives that mean in the hull's frame, the
 /// geom's offset; each plane's offset moves by -n·centre), the edges from the faces. Returns
-/// nullptr, or why the hull is unusable: hull_error (adapters/common/check_hull.hpp), a face
+/// nullptr, or why the hull is unusable: hull_error (fracture/world/adapter_kit/check_hull.hpp), a face
 /// wound clockwise seen from outside its plane or without area, an edge not shared by exactly two
 /// faces, or the mean not strictly inside every plane. The hull's margin is ignored.
 const char* make_convex_polyhedron(const ConvexHull& hull, ConvexPolyhedron& out, Eigen::Vector3d& centre);

@@ -3,7 +3,9 @@
 // (fracture::bullet::BulletWorld, fracture::ode::OdeWorld, or your own) implements it on a
 // real engine; FractureSystem drives the pipeline through it between engine steps.
 //
-// Writing an adapter for another engine needs this header alone:
+// Writing an adapter for another engine needs this header alone (docs/engine_contract.md is the
+// checklist the conformance suite holds it to; fracture/world/adapter_kit/ has the ids, the
+// description checks and the hull reduction both shipped adapters share):
 //  - create_body / destroy_body make and remove dynamic rigid bodies from convex parts and exact
 //    mass properties (the centre of mass at the body origin, the body axes the principal axes);
 //  - body_state reads a body's pose and velocities;
@@ -29,6 +31,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fracture/world/convex_hull.hpp"
@@ -87,6 +90,9 @@ struct RigidBodyDesc {
   /// Small debris never collides with other small debris (it still collides with everything
   /// else): the engine's cost of a heap of crumbs is then that of the crumbs alone.
   bool small_debris = false;
+  /// How the adapter's messages (last_error) name this body, e.g. "vase, piece 3"; empty: "unnamed
+  /// body". Not used otherwise.
+  std::string name;
 };
 
 /// One contact point that carried an impulse during the steps since the last clear.
@@ -114,7 +120,8 @@ class World {
   virtual ~World() = default;
 
   /// Creates a dynamic rigid body; an invalid id when the description is unusable (no parts and
-  /// no hulls, mass or inertia not positive and finite).
+  /// no hulls, mass or inertia not positive and finite; see adapter_kit/check_body_desc.hpp),
+  /// with last_error() saying why.
   virtual BodyId create_body(const RigidBodyDesc& desc) = 0;
   /// Removes a body the adapter created; ignores invalid or stale ids.
   virtual void destroy_body(BodyId id) = 0;
@@ -138,6 +145,14 @@ class World {
   virtual Eigen::Vector3d gravity() const = 0;
   /// The length of one engine (sub)step (s): the last one taken, or the configured one before any.
   virtual double step_size() const = 0;
+  /// Why the adapter's most recent refusal happened (any call that refused its input: an invalid
+  /// id, nothing done), naming the call, the body and the problem, e.g. "create_body('vase, piece
+  /// 3'): mass -1 kg is not positive and finite"; "" while nothing has been refused. A later
+  /// success does not clear it. The default (an adapter without messages) is always "".
+  virtual const std::string& last_error() const {
+    static const std::string none;
+    return none;
+  }
 };
 
 }  // namespace fracture

@@ -140,7 +140,8 @@ class BulletWorld final : public World {
   BodyId add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position, double friction = 1,
                         double restitution = 1);
   /// An owned static plane {x : normal·x = offset}: normal (any length > 0), offset (m).
-  BodyId add_ground_plane(const Eigen::Vector3d& normal, double offset, double friction = 1, double restitution = 1);
+  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0, double friction = 1,
+                          double restitution = 1);
 
   /// The Bullet body of a tracked id, nullptr for an invalid or stale one.
   btRigidBody* rigid_body(BodyId id) const;
@@ -149,8 +150,10 @@ class BulletWorld final : public World {
   btDiscreteDynamicsWorld& dynamics_world() const;
   const BodySettings& body_settings() const;
   void set_body_settings(const BodySettings& settings);
-  /// Why the last failing call failed ("" if none has).
-  const std::string& last_error() const;
+  /// Why the most recent refused call (create_body, create_bodies, adopt, add_static_box,
+  /// add_ground_plane, step) was refused, naming the call, the body and the problem; "" while none
+  /// has been (fracture::World::last_error). A later success does not clear it.
+  const std::string& last_error() const override;
 
   BodyId create_body(const RigidBodyDesc& desc) override;
   void destroy_body(BodyId id) override;

@@ -66,28 +66,42 @@
 // which an LCP failure is seen): step() solves under one process-wide lock and reseeds QuickStep's
 // generator first, so the same world state gives the same step in any thread. If you step ODE
 // yourself from several threads, serialize the solver calls the same way.
-// Nothing throws: unusable input gives an invalid id (and last_error() for create_body).
+//
+// Static helpers: add_ground_plane and add_static_box make geoms without a body, owned by the
+// adapter and tracked like bodies (as BulletWorld's are): they return a BodyId, contact events
+// name it (b, inverse mass 0), body_state reports it static (mass infinity, asleep), destroy_body
+// removes it. A static geom of the user's (dCreatePlane in your space) stays untracked: its
+// events have an invalid id, as world.hpp says.
+//
+// This header needs no ODE header: the handle types below are declared as <ode/common.h>
+// declares them, and everything else lives in ode_world.cpp.
+//
+// Nothing throws: unusable input gives an invalid id (or nothing done), and last_error() names
+// the call, the body and the problem.
 
-#include <ode/ode.h>
+// ODE's opaque handle types, declared exactly as <ode/common.h> declares them (redeclaring a
+// typedef to the same type is allowed), so that users see no ODE internals through this header.
+struct dxWorld;
+struct dxSpace;
+struct dxBody;
+struct dxGeom;
+struct dxJointGroup;
+typedef struct dxWorld* dWorldID;
+typedef struct dxSpace* dSpaceID;
+typedef struct dxBody* dBodyID;
+typedef struct dxGeom* dGeomID;
+typedef struct dxJointGroup* dJointGroupID;
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <cstdint>
-#include <deque>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
-#include <vector>
 
 #include "fracture/world/world.hpp"
 
 namespace fracture::ode {
-
-namespace detail {
-struct ConvexPolyhedron;
-class ConvexContact;
-}  // namespace detail
 
 class OdeWorld final : public World {
  public:
@@ -138,40 +152,44 @@ class OdeWorld final : public World {
     double angular_sleeping_threshold = 1.0;  ///< (rad/s), raised per body as above
     double sleeping_time = 2.0;               ///< (s); infinity (or not >= 0): never disabled
   };
-  void set_body_settings(const BodySettings& settings) { settings_ = settings; }
-  const BodySettings& body_settings() const { return settings_; }
-  /// Why the last create_body (or create_bodies) refusal happened ("" if none has).
-  const std::string& last_error() const { return error_; }
+  void set_body_settings(const BodySettings& settings);
+  const BodySettings& body_settings() const;
+  /// Why the most recent refused call (create_body, create_bodies, adopt, add_ground_plane,
+  /// add_static_box, set_material, step) was refused, naming the call, the body and the problem;
+  /// "" while none has been (fracture::World::last_error). A later success does not clear it.
+  const std::string& last_error() const override;
 
   // --- fracture::World ---------------------------------------------------------------------
   /// One ODE body with dMassSetParameters(mass, centre 0, diag(principal_inertia)), auto-disable
   /// per BodySettings, and one dCreateConvex geom per part and per ready hull, positioned by its
   /// vertex mean so the geom origin is inside it: a part is the hull of its points
-  /// (btConvexHullComputer, reduced to kMaxHullVertices); a ready hull (RigidBodyDesc::hulls,
-  /// margin 0 = collision_margin()) is copied as given, with no hull computation
+  /// (adapter_kit::point_hull: Qhull, reduced to kMaxHullVertices support points); a ready hull
+  /// (RigidBodyDesc::hulls, margin 0 = collision_margin()) is copied as given, with no hull computation
   /// (detail::make_convex_polyhedron: its faces must be counter-clockwise from outside and close
   /// the surface); a ready hull with a margin != 0 is made for an engine with margins, and its
   /// vertices are used as a part (the body is then its shrunk polytope, smaller by the margin).
-  /// Invalid id, with last_error(), when there are no parts and no hulls, a part has fewer than 4
-  /// points, a flat hull or non-finite points, a ready hull is unusable, mass or an inertia is not
-  /// positive and finite, the pose or velocities are not finite, friction < 0 or restitution
-  /// outside [0, 1].
+  /// Invalid id, with last_error(), when adapter_kit::check_body_desc refuses the description (no
+  /// parts and no hulls, non-finite points, a ready hull unusable as data, mass or an inertia not
+  /// positive and finite, pose or velocities not finite, friction < 0, restitution outside
+  /// [0, 1]), a part has fewer than 4 points or a flat hull, or a ready hull's geometry is unusable.
   BodyId create_body(const RigidBodyDesc& desc) override;
   /// destroy_body(remove), then create_body for each; ODE has no batch insertion (dBodyCreate and
   /// dCreateConvex each insert one object), so only the adapter's tables are reserved once.
   void create_bodies(const RigidBodyDesc* descs, std::size_t count, BodyId remove, BodyId* out) override;
   /// 0: ODE's collision surface is the geometry itself; ready hulls must not be shrunk.
   double collision_margin() const override { return 0; }
-  /// Destroys a body create_body made (its geoms and hull arrays too); an adopted body is only
-  /// forgotten. Ignores invalid or stale ids.
+  /// Destroys a body create_body made (its geoms and hull arrays too) or a static helper; an
+  /// adopted body is only forgotten. Ignores invalid or stale ids.
   void destroy_body(BodyId id) override;
   /// Pose and velocities from ODE; mass infinity for a kinematic body; asleep when disabled. For an
   /// adopted body the inertia reported is the diagonal of its dMass (its axes should be principal).
+  /// A static helper: its geom's pose (a plane's is the identity at the origin), no velocity, mass
+  /// infinity, asleep.
   std::optional<BodyState> body_state(BodyId id) const override;
-  ContactEvents contact_events() const override { return {events_.data(), events_.size()}; }
+  ContactEvents contact_events() const override;
   void clear_contact_events() override;
   Eigen::Vector3d gravity() const override;
-  double step_size() const override { return step_size_; }
+  double step_size() const override;
 
   // --- ODE side ----------------------------------------------------------------------------
   /// Call from a near callback for a pair of geoms (not spaces): applies the sibling rule,
@@ -200,110 +218,41 @@ class OdeWorld final : public World {
     int max_dantzig_contacts = 128;   ///< dWorldStep up to this many contact joints in a step
     int quick_step_iterations = 100;  ///< dWorldQuickStep iterations above it and after a failed dWorldStep
   };
-  void set_step_solver(const StepSolver& solver) { solver_ = solver; }
-  const StepSolver& step_solver() const { return solver_; }
+  void set_step_solver(const StepSolver& solver);
+  const StepSolver& step_solver() const;
   /// How many dWorldStep steps were redone with QuickStep since construction.
-  int lcp_fallbacks() const { return lcp_fallbacks_; }
+  int lcp_fallbacks() const;
 
   /// Tracks a body the user made (its geoms must already be attached); the user keeps owning
-  /// it. friction (Coulomb coefficient) and restitution as in RigidBodyDesc. Invalid id for a
-  /// null body or one of another world.
+  /// it. friction (Coulomb coefficient) and restitution as in RigidBodyDesc. Invalid id (and
+  /// last_error()) for a null body, one of another world, or a bad friction or restitution.
   BodyId adopt(dBodyID body, double friction = kDefaultFriction, double restitution = 0.0);
-  /// A static plane n·x = offset (unit normal n, offset in m), owned by the adapter.
-  dGeomID add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0,
-                           double friction = kDefaultFriction, double restitution = 0.0);
+  /// A static plane n·x = offset (normal n of any length > 0, offset in m), owned by the adapter
+  /// and tracked (see the header comment). Invalid id (and last_error()) for bad arguments.
+  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0,
+                          double friction = kDefaultFriction, double restitution = 0.0);
   /// A static box of the given half extents (m) at position (m) and orientation, owned by the
-  /// adapter.
-  dGeomID add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
-                         const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
-                         double friction = kDefaultFriction, double restitution = 0.0);
+  /// adapter and tracked. Invalid id (and last_error()) for bad arguments.
+  BodyId add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
+                        const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
+                        double friction = kDefaultFriction, double restitution = 0.0);
   /// Friction and restitution of a geom with no tracked body (e.g. the user's static ground).
   void set_material(dGeomID geom, double friction, double restitution);
 
-  /// The ODE body of a tracked id, nullptr for an invalid or stale one.
+  /// The ODE body of a tracked id, nullptr for an invalid or stale one or a static helper.
   dBodyID body(BodyId id) const;
-  dWorldID world() const { return world_; }
-  dSpaceID space() const { return space_; }
-  dJointGroupID contact_group() const { return group_; }
+  /// The geom of a static helper (add_ground_plane, add_static_box), nullptr for any other id.
+  dGeomID geom(BodyId id) const;
+  /// Tracked bodies and static helpers.
+  std::size_t body_count() const;
+  dWorldID world() const;
+  dSpaceID space() const;
+  dJointGroupID contact_group() const;
+
+  struct Impl;  // ode_world.cpp
 
  private:
-  struct Material {
-    double friction = kDefaultFriction;
-    double restitution = 0;
-  };
-  struct Part {
-    dGeomID geom = nullptr;
-    std::unique_ptr<detail::ConvexPolyhedron> shape;
-    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // of the geom in the body frame (m)
-  };
-  struct Slot {
-    dBodyID body = nullptr;
-    std::uint32_t generation = 1;
-    bool owned = false;  // made by create_body (else adopted)
-    std::vector<Part> parts;
-    Material material;
-    std::uint64_t sibling_group = 0;
-    std::uint64_t created_step = 0;  // step_count_ when it was made
-    bool small_debris = false;
-  };
-  struct PendingContact {  // a contact joint of the current step
-    dJointFeedback* feedback;
-    BodyId a, b;
-    double inverse_mass_a, inverse_mass_b;
-    Eigen::Vector3d point, normal;  // normal from b towards a
-  };
-
-  OdeWorld(dWorldID world, dSpaceID space, dJointGroupID group, bool owns_world);
-  const Slot* find(BodyId id) const;
-  std::uint32_t allocate_slot();
-  int slot_index(dBodyID body) const;  // -1: not tracked
-  BodyId id_of(int index) const;
-  Material material_of(dGeomID geom) const;
-  static const char* make_parts(const RigidBodyDesc& desc, std::vector<Part>& parts);
-  BodyId fail(const char* why);
-  bool sibling_blocked(int i1, int i2);
-  int find_contacts(dGeomID o1, dGeomID o2);
-  static void near_callback(void* self, dGeomID o1, dGeomID o2);
-  void collide_space(dSpaceID space);
-  void snapshot_space(dSpaceID space);
-  void dantzig_step(double dt);
-  void destroy_slot(std::uint32_t index);
-
-  dWorldID world_ = nullptr;
-  dSpaceID space_ = nullptr;
-  dJointGroupID group_ = nullptr;
-  bool owns_world_ = false;  // world_ and space_
-  dThreadingImplementationID threading_ = nullptr;  // make_default's world steps with its own
-  bool owns_group_ = false;
-  double step_size_ = kDefaultStepSize;
-  StepSolver solver_;
-  BodySettings settings_;
-  std::string error_;
-  int joints_this_step_ = 0;  // contact joints collide() made since the last after_step
-  int lcp_fallbacks_ = 0;
-  struct Snapshot {  // a body's state before a dWorldStep, for the fallback
-    dBodyID body;
-    dReal position[3], quaternion[4], linear[3], angular[3], force[3], torque[3];
-  };
-  std::vector<Snapshot> snapshots_;
-  std::uint64_t step_count_ = 0;   // after_step calls so far
-  int steps_since_clear_ = 0;
-
-  std::vector<Slot> slots_;
-  std::vector<std::uint32_t> free_slots_;
-  std::unordered_map<dBodyID, std::uint32_t> slot_by_body_;
-  std::unordered_map<dGeomID, const detail::ConvexPolyhedron*> shape_by_geom_;
-  std::unordered_map<dGeomID, Material> material_by_geom_;
-  std::vector<dGeomID> static_geoms_;  // made by add_ground_plane / add_static_box
-  std::unordered_map<std::uint64_t, std::uint64_t> blocked_pairs_;  // slot pair -> last step seen
-
-  std::unique_ptr<detail::ConvexContact> convex_contact_;
-  std::unique_ptr<detail::ConvexPolyhedron> box_a_, box_b_;  // scratch for ODE boxes
-  dContactGeom raw_[kMaxRawContacts];
-  std::deque<dJointFeedback> feedback_pool_;  // stable addresses; reused every step
-  std::size_t feedback_used_ = 0;
-  std::vector<PendingContact> pending_;
-  std::vector<ContactEvent> events_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace fracture::ode

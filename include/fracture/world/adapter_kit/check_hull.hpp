@@ -1,13 +1,14 @@
 #pragma once
 // The checks every adapter makes on a ready hull (RigidBodyDesc::hulls, fracture/world/convex_hull.hpp)
-// before copying it into an engine shape. Private to the adapters (not installed).
+// before copying it into an engine shape: the data only, so that no engine reads past an array.
+// Part of the adapter kit (fracture/world/adapter_kit/).
 
-#include <fracture/world/convex_hull.hpp>
+#include "fracture/world/convex_hull.hpp"
 
 #include <cmath>
 #include <cstddef>
 
-namespace fracture::adapter_detail {
+namespace fracture::adapter_kit {
 
 /// nullptr when `hull` is usable as data: at least 4 vertices, all finite; at least 4 faces, each
 /// plane finite with a unit normal (to 1e-6); face_offsets of num_faces() + 1 entries rising from 0
@@ -34,4 +35,4 @@ inline const char* hull_error(const ConvexHull& hull) {
   return nullptr;
 }
 
-}  // namespace fracture::adapter_detail
+}  // namespace fracture::adapter_kit
