@@ -44,14 +44,15 @@ if(TARGET fracture::openvdb AND (TARGET fracture::bullet OR TARGET fracture::ode
   if(TARGET fracture::cholmod)
     target_link_libraries(drop_scene PUBLIC fracture::cholmod)
   endif()
-  if(TARGET fracture::bullet)
-    target_link_libraries(drop_scene PUBLIC fracture::bullet)
-    target_compile_definitions(drop_scene PRIVATE DROP_HAS_BULLET=1)
-  endif()
-  if(TARGET fracture::ode)
-    target_link_libraries(drop_scene PUBLIC fracture::ode)
-    target_compile_definitions(drop_scene PRIVATE DROP_HAS_ODE=1)
-  endif()
+  # Every engine adapter built in: drop_benchmark/engine_scene.cpp has one table entry per
+  # DROP_HAS_<ENGINE> (docs/engine_contract.md).
+  foreach(engine bullet ode)
+    if(TARGET fracture::${engine})
+      string(TOUPPER ${engine} _engine_upper)
+      target_link_libraries(drop_scene PUBLIC fracture::${engine})
+      target_compile_definitions(drop_scene PRIVATE DROP_HAS_${_engine_upper}=1)
+    endif()
+  endforeach()
   add_executable(drop_benchmark drop_benchmark/main.cpp)
   target_link_libraries(drop_benchmark PRIVATE drop_scene CLI11::CLI11)
   # --render: a software renderer writing PNG (stb_image_write from libstb-dev, zlib) and, with

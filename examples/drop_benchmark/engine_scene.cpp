@@ -10,7 +10,8 @@
 namespace drop {
 namespace {
 
-// Both adapters offer the same example helpers: make_default, add_ground_plane, step.
+// Every adapter offers the same example helpers: make_default, add_ground_plane, step
+// (docs/engine_contract.md).
 template <class Adapter>
 class AdapterScene final : public EngineScene {
  public:
@@ -24,29 +25,41 @@ class AdapterScene final : public EngineScene {
   std::unique_ptr<Adapter> adapter_;
 };
 
+struct Engine {
+  const char* name;  // drop_benchmark --engine, and the conformance suite's label
+  std::unique_ptr<EngineScene> (*make)(double friction, double restitution);
+};
+
+template <class Adapter>
+std::unique_ptr<EngineScene> make_adapter_scene(double friction, double restitution) {
+  return std::make_unique<AdapterScene<Adapter>>(friction, restitution);
+}
+
+// The engines built in, in the order the conformance suite runs them. A new engine is one entry
+// here (and its header above); its CMake target defines DROP_HAS_<ENGINE> (examples/CMakeLists.txt).
+const std::vector<Engine>& engines() {
+  static const std::vector<Engine> table = {
+#ifdef DROP_HAS_BULLET
+      {"bullet", &make_adapter_scene<fracture::bullet::BulletWorld>},
+#endif
+#ifdef DROP_HAS_ODE
+      {"ode", &make_adapter_scene<fracture::ode::OdeWorld>},
+#endif
+  };
+  return table;
+}
+
 }  // namespace
 
 std::unique_ptr<EngineScene> make_scene(const std::string& engine, double friction, double restitution) {
-#ifdef DROP_HAS_BULLET
-  if (engine == "bullet") return std::make_unique<AdapterScene<fracture::bullet::BulletWorld>>(friction, restitution);
-#endif
-#ifdef DROP_HAS_ODE
-  if (engine == "ode") return std::make_unique<AdapterScene<fracture::ode::OdeWorld>>(friction, restitution);
-#endif
-  (void)engine;
-  (void)friction;
-  (void)restitution;
+  for (const Engine& e : engines())
+    if (engine == e.name) return e.make(friction, restitution);
   return nullptr;
 }
 
 std::vector<std::string> available_engines() {
   std::vector<std::string> names;
-#ifdef DROP_HAS_BULLET
-  names.push_back("bullet");
-#endif
-#ifdef DROP_HAS_ODE
-  names.push_back("ode");
-#endif
+  for (const Engine& e : engines()) names.push_back(e.name);
   return names;
 }
 

@@ -433,3 +433,83 @@ TEST_CASE("Conformance: the same recorded impact gives the same pieces in every 
   REQUIRE(!hashes.empty());
   for (const std::string& h : hashes) CHECK(h == hashes.front());
 }
+
+namespace {
+
+// A 20 cm, 1 kg box standing on the ground (z = 0) at x.
+fracture::RigidBodyDesc contract_box(double x) {
+  fracture::RigidBodyDesc d;
+  d.parts.resize(1);
+  for (int i = 0; i < 8; ++i) d.parts[0].emplace_back(i & 1 ? 0.1 : -0.1, i & 2 ? 0.1 : -0.1, i & 4 ? 0.1 : -0.1);
+  d.mass = 1;
+  d.principal_inertia = Eigen::Vector3d::Constant(1.0 / 6 * 0.04);
+  d.position = {x, 0, 0.1};
+  return d;
+}
+
+}  // namespace
+
+// docs/engine_contract.md on the World alone (no FractureSystem): refusals, resting impulses and
+// their conventions, step numbering, batches and stale ids, sleeping.
+TEST_CASE("Conformance: the World contract on a resting box", "[conformance]") {
+  const std::string engine = GENERATE(from_range(drop::available_engines()));
+  INFO(engine);
+  auto scene = drop::make_scene(engine, 0.5, 0.0);
+  fracture::World& world = scene->world();
+  const double dt = 1.0 / 60, g = world.gravity().norm();
+  CHECK(world.collision_margin() >= 0);
+
+  fracture::RigidBodyDesc bad = contract_box(0);
+  bad.name = "contract box";
+  bad.mass = 0;
+  CHECK_FALSE(world.create_body(bad).valid());
+  CHECK_THAT(world.last_error(), Catch::Contains("create_body('contract box')") && Catch::Contains("mass 0 kg"));
+
+  const fracture::BodyId box = world.create_body(contract_box(0));
+  REQUIRE(box.valid());
+  for (int k = 0; k < 60; ++k) scene->step(dt);
+  world.clear_contact_events();
+  scene->step(dt);
+  Eigen::Vector3d received = Eigen::Vector3d::Zero();
+  REQUIRE(world.contact_events().size > 0);
+  for (const fracture::ContactEvent& e : world.contact_events()) {
+    CHECK(e.a == box);  // the tracked dynamic body is a
+    CHECK(e.b != box);
+    CHECK(e.inverse_mass_a == Approx(1.0));
+    CHECK(e.inverse_mass_b == 0);                      // the static ground
+    CHECK(e.normal.z() == Approx(1).margin(1e-6));     // from b (the ground) towards a
+    CHECK(e.point.z() == Approx(0).margin(2e-3));      // on a's bottom face
+    CHECK(e.step == 0);
+    received += e.impulse;
+  }
+  CHECK(received.z() == Approx(g * dt).epsilon(1e-3));  // m g dt: the impulse a resting body receives
+
+  world.clear_contact_events();
+  for (int k = 0; k < 3; ++k) scene->step(dt);
+  int last = 0;
+  for (const fracture::ContactEvent& e : world.contact_events()) {
+    CHECK(e.step >= last);
+    last = e.step;
+  }
+  CHECK(last == 2);
+
+  // A batch replacing the box: one refused (its id invalid, the message naming its index).
+  std::vector<fracture::RigidBodyDesc> descs = {contract_box(1), contract_box(2)};
+  descs[1].principal_inertia.x() = -1;
+  std::vector<fracture::BodyId> out(2);
+  world.create_bodies(descs.data(), descs.size(), box, out.data());
+  CHECK_FALSE(world.body_state(box).has_value());
+  REQUIRE(out[0].valid());
+  CHECK(out[0] != box);  // a stale id never comes back
+  CHECK_FALSE(out[1].valid());
+  CHECK_THAT(world.last_error(), Catch::StartsWith("create_bodies[1]") && Catch::Contains("principal inertia"));
+  world.destroy_body(box);  // stale: ignored
+  REQUIRE(world.body_state(out[0]).has_value());
+
+  for (int k = 0; k < 5 * 60; ++k) {  // at rest: asleep within a few seconds
+    scene->step(dt);
+    world.clear_contact_events();
+  }
+  CHECK(world.body_state(out[0])->asleep);
+  CHECK(world.body_state(out[0])->position.z() == Approx(0.1).margin(2e-3));
+}
