@@ -102,10 +102,6 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
 }
 
-}  // namespace
-
-namespace {
-
 // Set by the message handler when dWorldStep's LCP reports a failure (under g_solver_mutex).
 bool g_lcp_failed = false;
 dMessageFunction* g_previous_handler = nullptr;
@@ -137,7 +133,7 @@ struct Part {
 struct Slot {
   dBodyID body = nullptr;         // nullptr: a static helper
   dGeomID static_geom = nullptr;  // add_ground_plane / add_static_box
-  bool owned = false;             // made by create_body (else adopted)
+  bool owned = false;             // made by create_body or a static helper (else adopted)
   std::vector<Part> parts;
   Material material;
   std::uint64_t sibling_group = 0;
