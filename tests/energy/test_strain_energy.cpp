@@ -18,6 +18,7 @@ TEST_CASE("linear strain energy equals half the work of the loads (f.u/2)", "[en
   c.point = Eigen::Vector3d(0.2, 0.3, 0.5);
   c.impulse = Eigen::Vector3d(0.5, 0.1, -1.0);
   in.contacts = {c};
+  in.flat_counterpart = false;  // a point impact
   Result<ImpactLoad<double>> load = make_impact_load(body.value(), in);
   REQUIRE(load.ok());
   Result<ImpactSolution<double>> sol = solve_impact(body.value(), load->load);

@@ -22,7 +22,7 @@ const PreparedBody<double>& beam() {
 }
 
 // Contacts on the bottom face (z = 0) at these x (y = 0.1), the body falling at 2 m/s; impulses
-// along +z (received from the ground) split as given.
+// along +z (received from the counterpart: a few posts, not a flat ground) split as given.
 ImpactInput landing(const std::vector<double>& xs, const std::vector<double>& impulses) {
   ImpactInput in;
   for (std::size_t k = 0; k < xs.size(); ++k) {
@@ -32,6 +32,7 @@ ImpactInput landing(const std::vector<double>& xs, const std::vector<double>& im
     in.contacts.push_back(c);
   }
   in.body_velocity = Vector3d(0, 0, -2);
+  in.flat_counterpart = false;  // the points as given (the flat ground would hold the whole face)
   return in;
 }
 

@@ -52,6 +52,7 @@ ImpactInput box_impact(double scale = 1.0) {
   b.impulse = scale * Vector3d(-0.1, 0.2, -1.0);
   in.contacts = {a, b};
   in.body_velocity = Vector3d(0, 0, 3.0);
+  in.flat_counterpart = false;  // a small counterpart: the two points as given
   return in;
 }
 

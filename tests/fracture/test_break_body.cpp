@@ -34,6 +34,7 @@ fracture::BreakInput fall(const fracture::PreparedBody<double>& body, double spe
   c.point = body.mesh.nodes.row(lowest).transpose();
   c.impulse = Vec3(0, 0, body.mass.mass * speed);
   in.impact.contacts.push_back(c);
+  in.impact.flat_counterpart = false;  // a small counterpart: the point as given
   in.impact.body_velocity = Vec3(0, 0, -speed);
   in.motion.center = body.mass.center;
   in.motion.linear_velocity = Vec3(0.5, 0, 0);  // after the impact: sliding on

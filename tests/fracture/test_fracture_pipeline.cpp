@@ -47,6 +47,7 @@ fracture::FractureResult<double> impact(const fracture::PreparedBody<double>& bo
   input.impact.body_velocity = direction.normalized() * speed;
   input.motion = motion;
   fracture::BreakSettings bs;
+  bs.load.share = fracture::ContactShare::Engine;  // the impulse m v at the one point, as given
   bs.cap_energy = false;
   bs.fracture = settings;
   bs.collision_shapes = false;

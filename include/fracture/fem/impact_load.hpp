@@ -93,15 +93,16 @@ Status add_engine_contacts(const PreparedBody<Scalar>& body, const ImpactInput& 
 
 // The points that take part in the impact: those within delta = v t_c + a tenth of a surface
 // edge (the distance the body approaches during the contact, from the Hertz contact at the
-// foremost point, plus the mesh's tolerance) of the foremost one along the mean normal n. A
-// static counterpart is taken as flat (a floor, a wall): every surface node that close to its
-// plane touches it, whether the engine reported it or not (engines report a few points of a
-// manifold, each its own). A dynamic one touches only where the engine said: a point farther
-// back was touched later in the engine's steps (the body rolling onto it), not in this impact.
+// foremost point, plus the mesh's tolerance) of the foremost one along the mean normal n. A flat
+// counterpart (input.flat_counterpart; by default static geometry: a floor, a wall): every surface
+// node that close to its plane touches it, whether the engine reported it or not (engines report
+// a few points of a manifold, each its own). Otherwise only where the engine said: a point
+// farther back was touched later in the engine's steps (the body rolling onto it), not in this
+// impact.
 template <class Scalar>
 Result<std::vector<SurfacePoint>> touching_points(const PreparedBody<Scalar>& body, const ImpactInput& input, const HertzInputs& h,
                                                   const std::vector<SurfacePoint>& touched, const Eigen::Vector3d& n, const Eigen::Vector3d& J) {
-  const bool flat = std::isinf(input.other_mass);
+  const bool flat = input.flat_counterpart.value_or(std::isinf(input.other_mass));
   SurfacePoint foremost = touched.front();
   for (const SurfacePoint& t : touched)
     if (t.point.dot(n) < foremost.point.dot(n)) foremost = t;
@@ -133,8 +134,9 @@ Result<std::vector<SurfacePoint>> touching_points(const PreparedBody<Scalar>& bo
 // The impulse of the impact as the engines agree on it. Normal: the impulse that stops the
 // approach, M* v_n (the compression phase of a Hertz impact, where the stress peaks; restitution
 // only unloads), with M* the reduced mass at the contact's centre along n and v_n the approach
-// speed there; the engine's own normal impulse where no approach is given (it also holds a
-// body's restitution and an engine's soft contacts, which spread or add to it). Tangential: the
+// speed there (the engine's impulse also holds a body's restitution and an engine's soft
+// contacts, which spread or add to it); where no approach is given, the engine's impulse as it
+// is. Tangential: the
 // engine's, limited to what stops the contact's slip (Coulomb friction under an impulse can at
 // most bring the sliding to rest; Stronge, "Impact Mechanics", 2000, ch. 5): engines add their
 // own as a body pivots within a step (Bullet: a sixth of the normal impulse in a straight drop,
@@ -148,12 +150,12 @@ inline Eigen::Vector3d impact_impulse(const ImpactInput& input, const HertzInput
   };
   const Eigen::Vector3d v = input.body_velocity + input.body_angular_velocity.cross(r);
   const double approach = -v.dot(n);
-  const double Jn = approach > 0 ? effective_mass(n) * approach : J.dot(n);
+  if (!(approach > 0)) return J;  // no approach given: the engine's impulse as it is
   const Eigen::Vector3d slip = v - v.dot(n) * n;
   const Eigen::Vector3d Jt = J - J.dot(n) * n;
   const double limit = slip.squaredNorm() > 0 ? effective_mass(slip.normalized()) * slip.norm() : 0.0;
   const double jt = Jt.norm();
-  return Jn * n + (jt > limit ? Jt * (limit / jt) : Jt);
+  return effective_mass(n) * approach * n + (jt > limit ? Jt * (limit / jt) : Jt);
 }
 
 // ContactShare::Stiffness: regions, one Hertz contact time, the share (see make_impact_load).

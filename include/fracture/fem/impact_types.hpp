@@ -34,6 +34,11 @@ struct ImpactInput {
   double other_radius = std::numeric_limits<double>::infinity();    ///< other surface's radius of curvature at the contact (m); infinity: flat
   double contact_time = 0;  ///< (s) > 0: used instead of the Hertz contact time
   double patch_radius = 0;  ///< (m) > 0: used instead of the Hertz radius (still never smaller than about one surface triangle)
+  /// ContactShare::Stiffness: is the counterpart's surface a plane larger than the body (a floor, a
+  /// wall)? Then every surface node within the approach distance of it touches it, reported or
+  /// not; else only the reported points touch (a ball, a corner, another body). Unset: flat when
+  /// other_mass is infinite (static geometry).
+  std::optional<bool> flat_counterpart;
 };
 
 /// How the supports of the quasi-static problem are chosen.
