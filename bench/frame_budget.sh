@@ -16,7 +16,7 @@ for ((k = 1; k <= runs; ++k)); do
   done
 done
 {
-  echo "# drop_benchmark --engine E (default scene: 0.5 m glass spot, 10k tets, 2 m, 60 Hz, paced), $runs runs per engine"
+  echo "# drop_benchmark --engine E (default scene: 0.5 m glass spot, 10k tets, 4 m, 60 Hz, paced), $runs runs per engine"
   echo "# $(date -u +%Y-%m-%d), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) hardware threads, Release"
   cat "$lines"
   /usr/bin/python3 - "$lines" <<'PY'

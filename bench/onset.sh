@@ -2,7 +2,7 @@
 # The onset of fracture at the default settings (0.5 m glass spot, 10k tets, default budgets, first
 # fracture only), both engines, 3 seeds per point, for both crack-energy rules (total: all of E_S
 # pays for cracks; above-strength: only what exceeds sigma_t^2 / 2E, the default):
-#   heights 0.25-10 m (40 points) and Gc 2-2000 J/m^2 (10 log-spaced points) at 2 m.
+#   heights 0.25-10 m (40 points) and Gc 2-2000 J/m^2 (10 log-spaced points) at 6 m.
 # Writes bench/results/onset_{height,toughness}_{total,above-strength}.csv and the summary
 # bench/results/onset.txt (lowest breaking height and its median pieces; Spearman rho of the
 # median pieces against height and Gc). Chart: plot_onset.py. About 10 minutes on 2 shared cores.
@@ -17,7 +17,7 @@ common=(--engine both --max-depth 1 --seconds 2 --repeat 3 --jobs 2)
 for rule in total above-strength; do
   "$drop" --sweep height --from 0.25 --to 10 --steps 40 --crack-energy "$rule" "${common[@]}" \
     --csv "$results/onset_height_$rule.csv" > /dev/null
-  "$drop" --sweep toughness --from 2 --to 2000 --steps 10 --height 2 --crack-energy "$rule" "${common[@]}" \
+  "$drop" --sweep toughness --from 2 --to 2000 --steps 10 --height 6 --crack-energy "$rule" "${common[@]}" \
     --csv "$results/onset_toughness_$rule.csv" > /dev/null
 done
 /usr/bin/python3 - "$results" <<'PY' | tee "$results/onset.txt"

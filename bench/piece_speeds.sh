@@ -25,7 +25,7 @@ for ((seed = 1; seed <= seeds; ++seed)); do
   done
 done
 {
-  echo "# drop_benchmark --engine E --no-pace --seed S --piece-speeds R (default scene: 0.5 m glass spot, 2 m), seeds 1-$seeds"
+  echo "# drop_benchmark --engine E --no-pace --seed S --piece-speeds R (default scene: 0.5 m glass spot, 4 m), seeds 1-$seeds"
   echo "# $(date -u +%Y-%m-%d), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), Release"
   cat "$lines"
   /usr/bin/python3 - "$lines" <<'PY'

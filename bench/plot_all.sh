@@ -7,6 +7,7 @@
 #   plot_rain.py      frame cost against live debris, per debris policy (rain_steps.csv)
 #   plot_speeds.py    the default drop's piece speeds, one tau against local energy (piece_speeds.csv)
 #   plot_onset.py     pieces against height and Gc at the default settings, per crack-energy rule (onset_*.csv)
+#   plot_engines.py   Bullet against ODE per drop, per contact-share rule (engines_height_*.csv)
 #
 #   bash bench/plot_all.sh                      # charts only, from the CSVs already in bench/results
 #   bash bench/plot_all.sh --rerun              # re-run the benchmarks first (Release build in ./build)
@@ -22,6 +23,7 @@
 #   bash bench/frame_budget.sh 5                                     (the default drop's frame figures, ~1 min)
 #   bash bench/piece_speeds.sh 5                                     (the default drop's piece speeds, ~1 min)
 #   bash bench/onset.sh                                              (the onset of fracture at the defaults, ~10 min)
+#   bash bench/engines.sh                                            (engine and time-step independence, ~2 min)
 #   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
 #     3 seeds each, both engines, first fracture only (73 s on 2 shared cores, 2026-12-18)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
@@ -98,6 +100,8 @@ if [[ $rerun == 1 ]]; then
     bash "$here/piece_speeds.sh" 5 "$build"
     echo "== the onset of fracture at the defaults"
     bash "$here/onset.sh" "$build"
+    echo "== engine and time-step independence"
+    bash "$here/engines.sh" "$build"
   fi
 fi
 
@@ -112,6 +116,7 @@ run "$here/plot_fracture.py" "$results" "$charts"
 if [[ -f "$results/rain_steps.csv" ]]; then run "$here/plot_rain.py" "$results" "$charts"; fi
 if [[ -f "$results/piece_speeds.csv" ]]; then run "$here/plot_speeds.py" "$results" "$charts"; fi
 if compgen -G "$results/onset_*.csv" >/dev/null; then run "$here/plot_onset.py" "$results" "$charts"; fi
+if compgen -G "$results/engines_height_*.csv" >/dev/null; then run "$here/plot_engines.py" "$results" "$charts"; fi
 if [[ -f "$here/plot_failures.py" ]]; then
   if compgen -G "$results/failure_*.csv" >/dev/null; then
     run "$here/plot_failures.py" --results "$results" --charts "$charts"

@@ -27,7 +27,7 @@ def main():
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     styles = {("total", "bullet"): ("tab:red", "-"), ("total", "ode"): ("tab:red", "--"),
               ("above-strength", "bullet"): ("tab:blue", "-"), ("above-strength", "ode"): ("tab:blue", "--")}
-    for ax, (sweep, key, label) in zip(axes, (("height", "height", "drop height (m)"), ("toughness", "Gc", "Gc (J/m^2), 2 m drop"))):
+    for ax, (sweep, key, label) in zip(axes, (("height", "height", "drop height (m)"), ("toughness", "Gc", "Gc (J/m^2), 6 m drop"))):
         for rule in ("total", "above-strength"):
             path = os.path.join(results, f"onset_{sweep}_{rule}.csv")
             if not os.path.exists(path):

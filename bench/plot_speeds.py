@@ -39,7 +39,7 @@ def main():
         ax.set_ylim(0, 1.02)
         ax.set_xlabel("piece speed at insertion / impact speed change")
         ax.set_ylabel("share of pieces at or below")
-        ax.set_title(f"{engine}: default drop (0.5 m glass spot, 2 m), seed 1")
+        ax.set_title(f"{engine}: default drop (0.5 m glass spot, 4 m), seed 1")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="lower right")
     chart_files.save(fig, charts, "piece_speeds.png")

@@ -128,6 +128,37 @@ TEST_CASE("Conformance: the piece count does not depend on the engine's time ste
   CHECK(std::abs(coarse - fine) <= 0.15 * std::max(coarse, fine));
 }
 
+TEST_CASE("Conformance: the same drop breaks alike in every engine", "[conformance]") {
+  // The force of a landing on four feet shared by the body's stiffness, not by each engine's
+  // split of the impulse: the engines' strain energies and counts agree (medians of 3 seeds).
+  const std::vector<std::string> engines = drop::available_engines();
+  if (engines.size() < 2) return;  // nothing to compare: CI builds both engines (FRACTURE_REQUIRE_ALL_BACKENDS)
+  const double height = GENERATE(kBreaks, kHigher);
+  std::vector<double> energy, pieces;
+  for (const std::string& engine : engines) {
+    std::vector<double> e, p;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      drop::DropConfig c = glass_drop(engine, height, seed);
+      c.seconds = landing_time(height) + 0.15;
+      c.tune = [](fracture::FractureSystemSettings& s) { s.max_depth = 1; };
+      const drop::DropResult r = drop::run_drop(c);
+      REQUIRE(r.error.empty());
+      REQUIRE(r.fractured);
+      e.push_back(r.strain_energy);
+      p.push_back(r.pieces);
+    }
+    energy.push_back(median(e));
+    pieces.push_back(median(p));
+    INFO(engine << " from " << height << " m: median E_S " << energy.back() << " J, " << pieces.back() << " pieces");
+  }
+  for (std::size_t k = 1; k < engines.size(); ++k) {
+    INFO(engines[k] << " against " << engines[0] << " from " << height << " m: E_S " << energy[k] << " / " << energy[0] << " J, pieces "
+                    << pieces[k] << " / " << pieces[0]);
+    CHECK(energy[k] / energy[0] == Approx(1).margin(0.1));
+    CHECK(pieces[k] / pieces[0] == Approx(1).margin(0.15));
+  }
+}
+
 TEST_CASE("Conformance: the same drop and seed give the same pieces - another seed other pieces", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
