@@ -24,6 +24,7 @@
 #   bash bench/piece_speeds.sh 5                                     (the default drop's piece speeds, ~1 min)
 #   bash bench/onset.sh                                              (the onset of fracture at the defaults, ~10 min)
 #   bash bench/engines.sh                                            (engine and time-step independence, ~2 min)
+#   bash bench/resolution.sh                                         (mesh independence, ~3 min)
 #   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
 #     3 seeds each, both engines, first fracture only (73 s on 2 shared cores, 2026-12-18)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
@@ -102,6 +103,8 @@ if [[ $rerun == 1 ]]; then
     bash "$here/onset.sh" "$build"
     echo "== engine and time-step independence"
     bash "$here/engines.sh" "$build"
+    echo "== mesh independence"
+    bash "$here/resolution.sh" "$build"
   fi
 fi
 
