@@ -133,14 +133,13 @@ Result<std::vector<SurfacePoint>> touching_points(const PreparedBody<Scalar>& bo
 
 // The impulse of the impact as the engines agree on it. Normal: the impulse that stops the
 // approach, M* v_n (the compression phase of a Hertz impact, where the stress peaks; restitution
-// only unloads), with M* the reduced mass at the contact's centre along n and v_n the approach
+// only unloads), with M* the reduced mass at the contact's centre p along n and v_n the approach
 // speed there (the engine's impulse also holds a body's restitution and an engine's soft
-// contacts, which spread or add to it); where no approach is given, the engine's impulse as it
-// is. Tangential: the
-// engine's, limited to what stops the contact's slip (Coulomb friction under an impulse can at
-// most bring the sliding to rest; Stronge, "Impact Mechanics", 2000, ch. 5): engines add their
-// own as a body pivots within a step (Bullet: a sixth of the normal impulse in a straight drop,
-// where there is no slip to stop).
+// contacts, which spread or add to it). Tangential: the engine's, limited to what stops the
+// contact's slip (Coulomb friction under an impulse can at most bring the sliding to rest;
+// Stronge, "Impact Mechanics", 2000, ch. 5): engines add their own as a body pivots within a
+// step (Bullet: a sixth of the normal impulse in a straight drop, where there is no slip to
+// stop). Where no approach is given, the engine's impulse as it is.
 inline Eigen::Vector3d impact_impulse(const ImpactInput& input, const HertzInputs& h, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                                       const Eigen::Vector3d& J) {
   const Eigen::Vector3d r = p - h.center;
