@@ -19,6 +19,11 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace fracture {
 
@@ -35,11 +40,16 @@ class Executor {
 /// tasks, drops the queued ones and joins.
 class ThreadPool final : public Executor {
  public:
-  /// `threads` workers; 0 or less: one per hardware thread (at least one).
-  explicit ThreadPool(int threads = 0) {
+  /// `threads` workers; 0 or less: one per hardware thread (at least one). `nice` > 0 (Linux; elsewhere
+  /// ignored): the workers run that much below normal scheduling priority, so that where there is
+  /// no spare core the threads that own the simulation still get the CPU when they want it.
+  explicit ThreadPool(int threads = 0, int nice = 0) {
     const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     workers_.reserve(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) workers_.emplace_back([this] { run(); });
+    for (int i = 0; i < n; ++i) workers_.emplace_back([this, nice] {
+      lower_priority(nice);
+      run();
+    });
   }
   ~ThreadPool() override {
     {
@@ -63,6 +73,14 @@ class ThreadPool final : public Executor {
   int concurrency() const override { return static_cast<int>(workers_.size()); }
 
  private:
+  static void lower_priority(int nice) {
+#if defined(__linux__)
+    // Linux schedules threads one by one: the nice value of a thread id changes that thread only.
+    if (nice > 0) (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
+#else
+    (void)nice;
+#endif
+  }
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {

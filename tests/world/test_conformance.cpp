@@ -174,14 +174,15 @@ TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 w
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
   // Few, large pieces that break again: the later events depend on the world after the first swap.
-  auto drop_with = [&](std::uint64_t seed, int threads) {
+  auto drop_with = [&](std::uint64_t seed, int threads, bool warm_up = true) {
     drop::DropConfig c = glass_drop(engine, kHigh, seed);
     c.threads = threads;
     c.seconds = landing_time(kHigh) + 1.4;
     c.max_pieces = 8;
-    c.tune = [](fracture::FractureSystemSettings& s) {
+    c.tune = [warm_up](fracture::FractureSystemSettings& s) {
       s.max_depth = 3;
       s.min_breakable_size = 0.05;
+      s.warm_up = warm_up;
     };
     drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.error.empty());
@@ -201,6 +202,9 @@ TEST_CASE("Conformance: the same drop gives the same pieces with 0, 1, 2 and 4 w
     CHECK(r.events == synchronous.events);
     CHECK(r.pieces == synchronous.pieces);
   }
+  // The warm-up run on the workers (FractureSystemSettings::warm_up) changes nothing either.
+  const drop::DropResult cold = drop_with(seed, 2, false);
+  CHECK(cold.hash == synchronous.hash);
   // An engine's own job system in place of the system's pool: here one that runs each task on a
   // thread of its own (std::thread, detached, joined through a counter), in no particular order.
   struct ThreadPerTask final : fracture::Executor {

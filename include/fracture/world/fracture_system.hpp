@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -109,11 +110,25 @@ struct FractureSystemSettings {
   /// Threads of the system's own pool when `executor` is null: -1, one per hardware thread; 0, none
   /// (every pipeline runs inside the update() that decides its impact).
   int worker_threads = -1;
+  /// How far below normal scheduling priority the own pool's workers run (Linux nice value; 0:
+  /// normal). The workers then never take a core from the thread that calls update() and steps
+  /// the engine. Measured on the 2-core VM, default drop, Bullet: longest update() 0.5-0.6 ms at
+  /// 10 against 1.7-3.2 ms at 0, with the same insertion step and pieces.
+  int worker_nice = 10;
   Executor* executor = nullptr;  ///< the engine's job system (not owned, must outlive the system); overrides worker_threads
   /// Pieces enter the world this many update()s after their impact was decided (0: in the same
   /// update). The work should fit in it (at 60 Hz, 3 steps give the workers 50 ms), else update()
   /// waits for it: a 10k-tet body into 180 pieces is 90 ms of worker time on 2 shared cores.
   int insert_delay_steps = 3;
+  /// With workers: a registered body larger than any before it has its pipeline run once on the
+  /// workers on a made-up hard hit (the result thrown away) as soon as it is prepared, so that the
+  /// memory its first real break needs is already in the process. Memory a process touches for the
+  /// first time costs a page fault per 4 kB; on a virtual machine that is about 8 us (measured on
+  /// this project's 2-core VM, against ~0.2 us on bare metal), and the default drop's first break
+  /// took 56-66 ms of worker time cold against 37 ms once warm. Costs one pipeline's work on the
+  /// workers per new largest body; the pieces never depend on it (a real hit on the body cancels a
+  /// rehearsal not yet started, or waits for the running one: they never share the body's solver).
+  bool warm_up = true;
   // --- budgets ---
   int max_events_per_step = 4;    ///< impacts decided per update (the strongest first)
   int max_pieces_per_event = 64;  ///< caps FractureSettings::max_points
@@ -219,6 +234,17 @@ class FractureSystem {
     Result<std::shared_ptr<BrokenBody>> broken = Error{ErrorCode::InternalError, "not run"};
   };
   using BreakJob = Job<BreakOutput>;
+  // A body's warm-up runs (warm_up): one at a time (they share the body's solver), and none once
+  // the body's first real pipeline has begun, which waits for the one running.
+  struct Rehearsal {
+    std::mutex running;
+    std::atomic<bool> cancelled{false};
+    // Before a real pipeline: no rehearsal starts from now on; waits for the one running.
+    void settle() {
+      cancelled = true;
+      std::lock_guard<std::mutex> wait(running);
+    }
+  };
   // break_body's temporaries, lent to one job at a time.
   struct ScratchPool {
     std::mutex mutex;
@@ -240,6 +266,7 @@ class FractureSystem {
     std::uint64_t group = 0;                 // sibling group of a piece (0: a registered body)
     long long tets = 0;  // counted in prepared_tets_ once prepared
     bool breaking = false;  // an impact on it is in flight: further impacts are ignored
+    std::shared_ptr<Rehearsal> rehearsal;  // its warm-up run, if one was posted
     // Its velocities (world) at the end of the last update() without a contact: before an impact.
     Eigen::Vector3d last_velocity = Eigen::Vector3d::Zero(), last_angular_velocity = Eigen::Vector3d::Zero();
     long long last_free = std::numeric_limits<long long>::min() / 2;  // update() count of those velocities
@@ -287,6 +314,8 @@ class FractureSystem {
   void forget_removed_bodies();
   void collect_candidates(std::vector<Candidate>& out, std::set<BodyId>& touching);
   bool decide(Candidate& c);
+  BreakSettings break_settings(const Breakable& b) const;
+  void warm_up(Breakable& b);
   static BreakOutput run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared, const std::shared_ptr<const TetMesh<double>>& lazy,
                                   const std::shared_ptr<detail::SharedPreparation>& ahead,
                                   const Material& material, const PrepareSettings& prepare, const BreakInput& input, const BreakSettings& settings,
@@ -311,6 +340,7 @@ class FractureSystem {
   std::map<BodyId, Candidate> pending_;  // impacts still going on
   std::deque<InFlight> in_flight_;       // in decision order
   long long prepared_tets_ = 0;
+  long long warmed_tets_ = 0;     // tets of the largest body rehearsed (warm_up)
   double registered_volume_ = 0;  // (m^3) of all registered bodies, for the budget share
   long long steps_ = 0;           // update() calls
   std::uint64_t decisions_ = 0, groups_ = 0;
@@ -391,7 +421,7 @@ FRACTURE_INLINE FractureSystem::FractureSystem(World& world, FractureSystemSetti
   if (settings_.executor) {
     executor_ = settings_.executor;
   } else if (settings_.worker_threads != 0) {
-    pool_ = std::make_unique<ThreadPool>(std::max(0, settings_.worker_threads));
+    pool_ = std::make_unique<ThreadPool>(std::max(0, settings_.worker_threads), settings_.worker_nice);
     executor_ = pool_.get();
   }
 }
@@ -537,6 +567,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
     pending_budgets_.push_back("'" + desc.name + "': " + s.error().message);
     return body;  // a plain rigid body
   }
+  warm_up(b);
   bodies_[body] = std::move(b);
   return body;
 }
@@ -591,6 +622,7 @@ FRACTURE_INLINE void FractureSystem::attach_finished_preparations() {
       report_preparation(attach(b, std::move(*b.job->result)), b.name, report_.budgets, report_.errors);
       b.job.reset();
       if (b.prepared) report_.prepared.push_back(id);
+      if (b.group == 0) warm_up(b);
     }
 }
 
@@ -899,11 +931,7 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   input.motion.angular_velocity = R.transpose() * state->angular_velocity;
   f.motion = input.motion;
 
-  BreakSettings bs;
-  bs.load = settings_.load;
-  bs.solve = settings_.solve;
-  bs.cap_energy = settings_.cap_energy;
-  bs.fracture = b.fracture;
+  BreakSettings bs = break_settings(b);
   event.seed = bs.fracture.seed = detail::mix_seed(b.fracture.seed, decisions_++);
   // No event makes more pieces than max_debris can hold (older debris makes room for the rest).
   bs.max_pieces = std::max(2, std::min(settings_.max_pieces_per_event, settings_.max_debris + (debris_.contains(c.body) ? 1 : 0)));
@@ -911,11 +939,11 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
     report_.budgets.push_back(bs.max_pieces < settings_.max_pieces_per_event
                                   ? "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may make " + std::to_string(bs.max_pieces)
                                   : "pieces per event: " + std::to_string(bs.max_pieces));
-  bs.shapes = settings_.shapes;
 
   f.job = std::make_shared<BreakJob>();
   auto run = [job = f.job, prepared = b.prepared, lazy = b.lazy_mesh, ahead = b.ahead, material = b.material, prepare = settings_.prepare,
-              input = std::move(input), bs, scratch = scratch_, executor = executor_] {
+              input = std::move(input), bs, scratch = scratch_, executor = executor_, rehearsal = std::move(b.rehearsal)] {
+    if (rehearsal) rehearsal->settle();
     job->finish(run_pipeline(prepared, lazy, ahead, material, prepare, input, bs, *scratch, executor));
   };
   b.breaking = true;
@@ -925,6 +953,60 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   else
     run();
   return true;
+}
+
+// What break_body is told for an impact on `b` (decide() adds the event's seed and piece budget).
+FRACTURE_INLINE BreakSettings FractureSystem::break_settings(const Breakable& b) const {
+  BreakSettings bs;
+  bs.load = settings_.load;
+  bs.solve = settings_.solve;
+  bs.cap_energy = settings_.cap_energy;
+  bs.fracture = b.fracture;
+  bs.max_pieces = settings_.max_pieces_per_event;
+  bs.shapes = settings_.shapes;
+  return bs;
+}
+
+namespace detail {
+// The made-up hit of a warm-up run: the body's surface node lowest along x driven into a rigid
+// counterpart at 30 m/s, hard enough to break any preset material into as many pieces as allowed.
+inline BreakInput rehearsal_input(const PreparedBody<double>& body) {
+  int lowest = body.boundary.nodes.front();
+  for (const int i : body.boundary.nodes)
+    if (rest_node(body, i).x() < rest_node(body, lowest).x()) lowest = i;
+  const double speed = 30;  // m/s
+  BreakInput input;
+  Contact contact;
+  contact.point = rest_node(body, lowest);
+  contact.normal = Eigen::Vector3d::UnitX();
+  contact.impulse = body.mass.mass * speed * Eigen::Vector3d::UnitX();
+  input.impact.contacts = {contact};
+  input.impact.body_velocity = -speed * Eigen::Vector3d::UnitX();
+  input.motion.center = body.mass.center;
+  input.kinetic_energy_removed = 0.5 * body.mass.mass * speed * speed;  // the hit stops the body
+  return input;
+}
+}  // namespace detail
+
+// Posts `b`'s warm-up runs (see FractureSystemSettings::warm_up) when it is the largest body yet:
+// one per worker (up to 8), since an allocator keeps memory per thread; run one after the other,
+// a worker waits for its turn, so two idle workers each run one.
+FRACTURE_INLINE void FractureSystem::warm_up(Breakable& b) {
+  if (!settings_.warm_up || !executor_ || !b.prepared || b.tets <= warmed_tets_ || b.prepared->boundary.nodes.empty()) return;
+  warmed_tets_ = b.tets;
+  b.rehearsal = std::make_shared<Rehearsal>();
+  const auto input = std::make_shared<const BreakInput>(detail::rehearsal_input(*b.prepared));
+  for (int k = 0; k < std::min(executor_->concurrency(), 8); ++k)
+    executor_->submit([rehearsal = b.rehearsal, prepared = b.prepared, input, bs = break_settings(b), scratch = scratch_, executor = executor_] {
+      std::lock_guard<std::mutex> turn(rehearsal->running);
+      if (rehearsal->cancelled) return;  // a real hit came first
+      try {
+        std::unique_ptr<BreakScratch> temporaries = scratch->take();
+        (void)break_body(*prepared, *input, bs, *temporaries, executor);
+        scratch->give(std::move(temporaries));
+      } catch (...) {  // a rehearsal's failure means nothing: the real hit reports its own
+      }
+    });
 }
 
 // At the insertion step: waits for the pipeline; reports a body that held, or keeps the result
@@ -1000,8 +1082,11 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   event.ms.velocity = broken.ms.velocity;
   event.ms.shapes = broken.ms.shapes;
 
-  const Breakable parent = std::move(found->second);
+  Breakable parent = std::move(found->second);
   bodies_.erase(found);
+  // Its factorization (tens of MB at 10k tets) is freed on a worker: unmapping that much memory
+  // took 2-4 ms of the swap's step on the simulation thread.
+  if (executor_ && parent.prepared) executor_->submit([prepared = std::move(parent.prepared)]() mutable { prepared.reset(); });
   prepared_tets_ -= parent.tets;
   // A piece that breaks again gives its pieces its own group: they then also ignore the siblings
   // of their parent that they overlap at creation, instead of being pushed out of them.
