@@ -70,3 +70,8 @@ endif()
 # Speed against accuracy, and where methods fail (with the soak): one directory each.
 add_subdirectory(accuracy)
 add_subdirectory(failures)
+
+# bench_page_faults: first-touch page faults against touching mapped memory again (warm_up's why).
+if(UNIX)
+  fracture_add_bench(bench_page_faults bench_page_faults.cpp)
+endif()
