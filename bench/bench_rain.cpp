@@ -263,10 +263,9 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
     r.debris.push_back(system->debris_count());
     r.analysed.push_back(!report.unbroken.empty());
     r.unbroken += static_cast<int>(report.unbroken.size());
-    for (const auto& u : report.unbroken)  // the reason without its numbers
-      ++r.unbroken_reasons[u.reason.substr(0, std::min(u.reason.find(" ("), u.reason.find(" = ")))];
-    for (const std::string& b : report.budgets)
-      if (b.rfind("events per step", 0) == 0) ++r.skipped_by_budget;
+    for (const auto& u : report.unbroken) ++r.unbroken_reasons[fracture::to_string(u.hold)];
+    for (const fracture::BudgetReached& b : report.budgets)
+      if (b.budget == fracture::Budget::EventsPerStep) ++r.skipped_by_budget;
     for (const fracture::FractureEvent& e : report.events) {
       r.events.push_back(e.ms);
       r.events_depth1 += e.depth > 0;
@@ -282,7 +281,8 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
       r.dissipated += e.dissipated_energy;
       r.hash = fracture::detail::fnv1a_u64(r.hash, e.hash);
     }
-    for (const std::string& err : report.errors) std::fprintf(stderr, "  [%s] update error: %s\n", engine.c_str(), err.c_str());
+    for (const fracture::ReportedError& err : report.errors)
+      std::fprintf(stderr, "  [%s] update error (%s): %s\n", engine.c_str(), fracture::to_string(err.code), err.message.c_str());
   }
   count_moving();
   if (system) {
@@ -343,7 +343,7 @@ PrepareRun run_prepare(const std::string& engine, bool worker, const fracture::F
     r.step_ms.push_back(ms_since(ts));
     r.event.push_back(!report.events.empty());
     r.events += static_cast<int>(report.events.size());
-    for (const auto& u : report.unbroken) r.unprepared_hits += u.reason == "still being prepared";
+    for (const auto& u : report.unbroken) r.unprepared_hits += u.hold == fracture::HoldReason::StillPreparing;
     if (r.first_impact < 0 && (!report.events.empty() || !report.unbroken.empty())) r.first_impact = k;
     prepared.insert(report.prepared.begin(), report.prepared.end());  // update() attaches finished jobs
     if (r.steps_until_prepared < 0 && prepared.size() == ids.size()) {

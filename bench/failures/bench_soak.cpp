@@ -115,7 +115,7 @@ class Soak {
         ++r.steps;
         for (const auto& e : report.errors) {
           ++r.errors;
-          if (r.first_error.empty()) r.first_error = e;
+          if (r.first_error.empty()) r.first_error = e.message;
         }
         for (const auto& e : report.events) {
           if (!family.count(e.parent)) continue;

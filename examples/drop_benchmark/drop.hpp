@@ -88,7 +88,7 @@ struct DropResult {
   std::vector<int> event_depths;  ///< depth of each event (0: the dropped body, 1: one of its pieces, ...)
   std::vector<fracture::FractureTimings> event_ms;  ///< each event's phases (ms)
   std::vector<int> event_pieces;  ///< each event's pieces
-  std::vector<std::string> budgets;  ///< every budget message the system reported
+  std::vector<fracture::BudgetReached> budgets;  ///< every budget the system reported reached
   int unbroken = 0;               ///< impacts above the threshold that broke nothing
   std::string first_unbroken_reason;  ///< why the first of them did not break
   double body_mass = 0;           ///< (kg)

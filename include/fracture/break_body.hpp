@@ -65,7 +65,8 @@ struct BreakTimings {
 /// The outcome of break_body. `broken` false: the body holds; `reason` says why.
 struct BrokenBody {
   bool broken = false;
-  std::string reason;
+  HoldReason hold = HoldReason::None;  ///< why it held
+  std::string reason;                  ///< the same, with its numbers
   FractureResult<double> result;  ///< the pieces (rest frame), their mass properties and velocities
   std::vector<PieceShape> shapes; ///< per piece (empty unless BreakSettings::collision_shapes)
   std::vector<ContactPatch> patches;  ///< how each contact reached the mesh
@@ -128,12 +129,16 @@ inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const Bre
   tp = std::chrono::steady_clock::now();
   if (r.fractured && static_cast<int>(r.pieces.size()) > limit) {
     out.budget = "pieces: " + std::to_string(r.pieces.size()) + " pieces over the limit of " + std::to_string(limit) + "; the body stays whole";
+    out.hold = HoldReason::PieceBudget;
     out.reason = "piece budget";
   } else if (out.fracture_attempts > 1 && r.fractured) {
     out.budget = "pieces per event: " + std::to_string(limit) + " (fracture points reduced to " + std::to_string(fs.max_points) + ")";
   }
   if (!r.fractured || !out.reason.empty()) {
-    if (out.reason.empty()) out.reason = r.reason;
+    if (out.reason.empty()) {
+      out.hold = r.hold;
+      out.reason = r.reason;
+    }
     out.result = std::move(r);
     out.ms.total = detail::elapsed_ms(t0);
     return out;

@@ -90,12 +90,40 @@ struct FractureSettings {
   PieceSpeeds speeds = PieceSpeeds::LocalEnergy;
 };
 
+/// Why an impact left its body whole, for programs (the message beside it says it for people).
+enum class HoldReason {
+  None,             ///< it broke
+  BelowStrength,    ///< the largest principal stress is below the tensile strength
+  NoEnergy,         ///< no strain energy (above the strength's energy density, with CrackEnergy::AboveStrength)
+  CracksTooCostly,  ///< two pieces would need more crack energy than eta times the energy that pays for cracks
+  SinglePiece,      ///< the fracture points left one piece
+  PieceBudget,      ///< more pieces than the piece budget (break_body's max_pieces)
+  StillPreparing,   ///< FractureSystem: the body's preparation had not finished
+  TetBudget,        ///< FractureSystem: preparing it would exceed the scene's tet budget
+};
+
+/// Short stable name of a hold reason, for logs and JSON.
+inline const char* to_string(HoldReason reason) {
+  switch (reason) {
+    case HoldReason::None: return "none";
+    case HoldReason::BelowStrength: return "below_strength";
+    case HoldReason::NoEnergy: return "no_energy";
+    case HoldReason::CracksTooCostly: return "cracks_too_costly";
+    case HoldReason::SinglePiece: return "single_piece";
+    case HoldReason::PieceBudget: return "piece_budget";
+    case HoldReason::StillPreparing: return "still_preparing";
+    case HoldReason::TetBudget: return "tet_budget";
+  }
+  return "unknown";
+}
+
 /// The outcome of one fracture event.
 template <class Scalar = double>
 struct FractureResult {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   bool fractured = false;
-  std::string reason;              ///< why the body did not break (empty when it did)
+  HoldReason hold = HoldReason::None;  ///< why the body did not break
+  std::string reason;              ///< the same, with its numbers (empty when it broke)
   double strain_energy = 0;        ///< E_S (J)
   double available_energy = 0;     ///< eta times crack_energy_source (J): what cracks may consume
   double crack_energy_source = 0;  ///< E_S, or with CrackEnergy::AboveStrength the strain energy above the strength's density (J)
@@ -239,6 +267,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   const double strength = settings.tensile_strength < 0 ? material.tensile_strength : settings.tensile_strength;
   r.max_principal_stress = energy.max_principal_stress;
   if (strength > 0 && r.max_principal_stress <= strength && !settings.always_break) {
+    r.hold = HoldReason::BelowStrength;
     r.reason = "the largest principal stress (" + std::to_string(r.max_principal_stress * 1e-6) + " MPa) is below the tensile strength (" +
                std::to_string(strength * 1e-6) + " MPa)";
     return r;
@@ -268,6 +297,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   }
   const EnergyCdf cdf(weight);
   if (!(cdf.total() > 0) || !(energy.total > 0)) {
+    r.hold = HoldReason::NoEnergy;
     r.reason = psi_strength > 0 ? "no strain energy above the strength's energy density (" + std::to_string(psi_strength) + " J/m^3)"
                                 : "no strain energy";
     return r;
@@ -394,6 +424,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   r.points = partition.num_points();
   r.incremental_crack_area = area;
   if (r.points < 2) {
+    r.hold = HoldReason::CracksTooCostly;
     r.reason = std::string("two pieces would need more than eta * ") + (psi_strength > 0 ? "(E_S above the strength)" : "E_S") + " = " +
                std::to_string(r.available_energy) + " J of crack energy";
     return r;
@@ -420,6 +451,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   }
   r.ms_pieces = detail::lap_ms(tq);  // with the mass properties
   if (r.pieces.size() < 2) {
+    r.hold = HoldReason::SinglePiece;
     r.reason = "the fracture points left a single piece";
     r.fractured = false;
     return r;

@@ -54,6 +54,24 @@ inline const char* to_string(ErrorCode code) {
   return "unknown";
 }
 
+/// A condition that makes results less accurate, though not wrong enough to refuse them.
+enum class WarningCode {
+  VolumetricLocking,  ///< Poisson's ratio close to 0.5: linear tets lock (fem/volumetric_locking.hpp)
+};
+
+inline const char* to_string(WarningCode code) {
+  switch (code) {
+    case WarningCode::VolumetricLocking: return "volumetric_locking";
+  }
+  return "unknown";
+}
+
+/// A warning: a code for programs and a message for people.
+struct Warning {
+  WarningCode code = WarningCode::VolumetricLocking;
+  std::string message;
+};
+
 /// A failure: a code for programs and a message for people.
 struct Error {
   ErrorCode code = ErrorCode::InternalError;

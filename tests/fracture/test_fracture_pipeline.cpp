@@ -110,6 +110,7 @@ TEST_CASE("The stress criterion: no crack while the largest principal stress is 
   CHECK_FALSE(held.fractured);
   CHECK(held.max_principal_stress > 0);
   CHECK(held.max_principal_stress < glass.tensile_strength);
+  CHECK(held.hold == fracture::HoldReason::BelowStrength);
   CHECK_THAT(held.reason, Catch::Contains("principal stress"));
   // The same impact (the same field) breaks a material that holds less than that stress.
   settings.tensile_strength = 0.5 * held.max_principal_stress;

@@ -62,7 +62,7 @@ Outcome run(Scene& scene, fracture::BodyId block, fracture::FractureSystem& syst
   for (int i = 0; i < 120; ++i) {
     scene.step(dt);
     const fracture::StepReport& r = system.update();
-    for (const auto& e : r.errors) o.errors.push_back(e);
+    for (const auto& e : r.errors) o.errors.push_back(e.message);
     for (const auto& e : r.events) {
       ++o.events;
       bodies.erase(e.parent);

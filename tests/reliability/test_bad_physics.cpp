@@ -180,7 +180,9 @@ TEST_CASE("A body at risk of volumetric locking (nu close to 0.5) is registered 
   REQUIRE(system.add_body(rubbery).ok());  // accepted: it breaks, less accurately
   const fracture::StepReport& first = system.update();
   REQUIRE(first.warnings.size() == 1);  // the glass block has none
-  CHECK(contains(first.warnings[0], "volumetric locking"));
+  CHECK(first.warnings[0].code == fracture::WarningCode::VolumetricLocking);
+  CHECK(first.warnings[0].body.valid());
+  CHECK(contains(first.warnings[0].message, "volumetric locking"));
   CHECK(first.errors.empty());
   CHECK(system.update().warnings.empty());  // once, not every step
 }
@@ -256,8 +258,9 @@ TEST_CASE("FractureSystem reports NaN/Inf contact events and zero-mass partners 
     world.events = {e, e};
     const fracture::StepReport& r = system.update();
     REQUIRE(r.errors.size() == 1);
-    CHECK(contains(r.errors[0], "2 with a NaN/Inf value"));
-    CHECK(contains(r.errors[0], std::string("the ") + c.says));
+    CHECK(r.errors[0].code == fracture::ErrorCode::NonFiniteValue);
+    CHECK(contains(r.errors[0].message, "2 with a NaN/Inf value"));  // how many, and which value
+    CHECK(contains(r.errors[0].message, std::string("the ") + c.says));
     CHECK(r.impacts == 0);
     CHECK(r.events.empty());
     // The next (empty) step ends nothing: the broken events never started an impact.

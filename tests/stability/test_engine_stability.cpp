@@ -228,13 +228,13 @@ TEST_CASE("Stability: an impact far above the budgets in the engines - budgets r
   d.material.toughness = 0.5;
   const auto id = system.add_body(d);
   REQUIRE(id.ok());
-  std::set<std::string> budgets;
+  std::set<fracture::Budget> budgets;
   int events = 0, max_events_in_step = 0, max_pieces_in_event = 0, points = 0;
   bool points_budget = false;
   for (int k = 0; k < 240; ++k) {
     scene->step(1.0 / 240);
     const fracture::StepReport& r = system.update();
-    for (const auto& b : r.budgets) budgets.insert(b.substr(0, b.find(':')));
+    for (const auto& b : r.budgets) budgets.insert(b.budget);
     events += static_cast<int>(r.events.size());
     max_events_in_step = std::max(max_events_in_step, static_cast<int>(r.events.size()));
     for (const auto& e : r.events) {
@@ -244,14 +244,14 @@ TEST_CASE("Stability: an impact far above the budgets in the engines - budgets r
     }
   }
   std::string list;
-  for (const auto& b : budgets) list += b + "; ";
+  for (const auto& b : budgets) list += std::string(fracture::to_string(b)) + "; ";
   std::printf("%s: 80 m/s impact: %d events (at most %d in a step), at most %d pieces and %d points per event, %d live debris; budgets "
               "reported: %s\n",
               engine.c_str(), events, max_events_in_step, max_pieces_in_event, points, system.debris_count(), list.c_str());
   CHECK(events >= 1);
   CHECK(points_budget);
-  CHECK(budgets.count("pieces per event") == 1);
-  CHECK(budgets.count("debris") == 1);
+  CHECK(budgets.count(fracture::Budget::PiecesPerEvent) == 1);
+  CHECK(budgets.count(fracture::Budget::Debris) == 1);
   CHECK(max_pieces_in_event <= 24);
   CHECK(points <= 24);
   CHECK(max_events_in_step <= settings.max_events_per_step);

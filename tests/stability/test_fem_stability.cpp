@@ -215,7 +215,7 @@ TEST_CASE("Stability: nu close to 0.5 locks linear tets - detected and reported"
   // on this coarse mesh); at nu = 0.499 the discrete incompressibility makes it 20x stiffer still.
   const double Lb = 1.0, b = 0.1, P = 100.0;
   const TetMesh<double> mesh = test::box_mesh(20, 2, 2, Lb, b, b);
-  auto deflection_ratio = [&](double nu, std::vector<std::string>* warnings) {
+  auto deflection_ratio = [&](double nu, std::vector<Warning>* warnings) {
     const Material mat{70e9, nu, 2700, 10};
     const double I = b * b * b * b / 12, A = b * b, G = mat.youngs_modulus / (2 * (1 + nu));
     const double kappa = 10 * (1 + nu) / (12 + 11 * nu);
@@ -237,22 +237,23 @@ TEST_CASE("Stability: nu close to 0.5 locks linear tets - detected and reported"
     for (const int i : tip) w -= sol->displacements(i, 2) / static_cast<double>(tip.size());
     return w / timoshenko;
   };
-  std::vector<std::string> ok_warnings, locked_warnings;
+  std::vector<Warning> ok_warnings, locked_warnings;
   const double ratio_ok = deflection_ratio(0.3, &ok_warnings);
   const double ratio_locked = deflection_ratio(0.499, &locked_warnings);
-  std::vector<std::string> threshold_warnings;
+  std::vector<Warning> threshold_warnings;
   const double ratio_threshold = deflection_ratio(0.45, &threshold_warnings);
   std::printf("cantilever tip deflection / Timoshenko at nu 0.45 (the warning threshold): %.3f\n", ratio_threshold);
   CHECK(threshold_warnings.size() == 1);
   std::printf("cantilever tip deflection / Timoshenko: nu 0.3 -> %.3f, nu 0.499 -> %.3f (%zu warning%s: %s)\n", ratio_ok, ratio_locked,
-              locked_warnings.size(), locked_warnings.size() == 1 ? "" : "s", locked_warnings.empty() ? "" : locked_warnings[0].c_str());
+              locked_warnings.size(), locked_warnings.size() == 1 ? "" : "s", locked_warnings.empty() ? "" : locked_warnings[0].message.c_str());
   // The naive result: locked, far too stiff, and nothing says so unless it is detected.
   CHECK(ratio_ok > 0.4);  // a coarse mesh (2 x 2 cubes across): linear tets are stiff in bending at any nu
   CHECK(ratio_locked < 0.2 * ratio_ok);
   // The library: the condition is detected and reported with the body.
   CHECK(ok_warnings.empty());
   REQUIRE(locked_warnings.size() == 1);
-  CHECK(locked_warnings[0].find("volumetric locking") != std::string::npos);
+  CHECK(locked_warnings[0].code == WarningCode::VolumetricLocking);
+  CHECK(locked_warnings[0].message.find("volumetric locking") != std::string::npos);
   CHECK(volumetric_locking(materials::glass()).at_risk == false);
   CHECK(volumetric_locking(materials::pmma()).at_risk == false);
   CHECK(volumetric_locking(Material{1e9, 0.45, 1000, 1}).at_risk);

@@ -264,8 +264,8 @@ TEST_CASE("Conformance: a large piece breaks again when it hits hard", "[conform
 TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
-  auto mentions = [](const drop::DropResult& r, const std::string& what) {
-    return std::any_of(r.budgets.begin(), r.budgets.end(), [&](const std::string& b) { return b.find(what) != std::string::npos; });
+  auto reached = [](const drop::DropResult& r, fracture::Budget budget) {
+    return std::any_of(r.budgets.begin(), r.budgets.end(), [&](const fracture::BudgetReached& b) { return b.budget == budget; });
   };
   SECTION("pieces per event") {
     drop::DropConfig c = glass_drop(engine, kHigher);
@@ -276,7 +276,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.fractured);
     CHECK(r.pieces <= 4);
-    CHECK(mentions(r, "pieces per event"));
+    CHECK(reached(r, fracture::Budget::PiecesPerEvent));
   }
   SECTION("live debris") {
     drop::DropConfig c = glass_drop(engine, kHigh);
@@ -292,7 +292,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     INFO("pieces " << r.pieces << " in " << r.events << " events, bodies at the end " << r.bodies);
     CHECK(r.pieces > 6);   // pieces keep coming ...
     CHECK(r.bodies <= 6);  // ... the oldest make room
-    CHECK(mentions(r, "debris"));
+    CHECK(reached(r, fracture::Budget::Debris));
   }
   SECTION("recursion depth") {
     drop::DropConfig c = glass_drop(engine, kHigh);
@@ -310,7 +310,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
     const drop::DropResult r = drop::run_drop(c);
     REQUIRE(r.error.empty());
     CHECK_FALSE(r.fractured);
-    CHECK(mentions(r, "tet budget"));
+    CHECK(reached(r, fracture::Budget::Tets));
   }
 }
 

@@ -23,6 +23,7 @@
 #include "fracture/fem/tet_elements.hpp"
 #include "fracture/fem/volumetric_locking.hpp"
 #include "fracture/mesh/connected_components.hpp"
+#include "fracture/result.hpp"
 #include "fracture/mesh/tet_mesh.hpp"
 #include "fracture/result.hpp"
 
@@ -61,7 +62,7 @@ struct PreparedBody {
   ConstrainedSystem<Scalar> system;      ///< K0 on the support's unknowns and its factorization
   SolverSettings solver_settings;        ///< as prepared (used for per-impact systems too)
   PrepareTimings timings;
-  std::vector<std::string> warnings;     ///< conditions that make the results less accurate (volumetric locking: nu close to 0.5)
+  std::vector<Warning> warnings;         ///< conditions that make the results less accurate (volumetric locking: nu close to 0.5)
 
   int num_nodes() const { return mesh.num_nodes(); }
   int num_tets() const { return mesh.num_tets(); }
@@ -93,7 +94,8 @@ Result<PreparedBody<Scalar>> prepare_body(const TetMesh<Scalar>& mesh, const Mat
         return Error{ErrorCode::NonManifold, "prepare_body: faces shared by more than two tets"};
     }
     body.material = material;
-    if (const VolumetricLocking locking = volumetric_locking(material); locking.at_risk) body.warnings.push_back(locking.message);
+    if (const VolumetricLocking locking = volumetric_locking(material); locking.at_risk)
+      body.warnings.push_back({WarningCode::VolumetricLocking, locking.message});
     Result<TetElements<Scalar>> elements = compute_tet_elements(body.mesh, material);
     if (!elements) return elements.error();
     body.elements = std::move(elements.value());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fracture/fracture_body.hpp"
+#include "fracture/result.hpp"
 #include "fracture/world/world.hpp"
 
 namespace fracture {
@@ -74,7 +75,50 @@ struct UnbrokenImpact {
   BodyId body;
   double speed_change = 0;   ///< (m/s)
   double strain_energy = 0;  ///< after the cap (J)
-  std::string reason;
+  HoldReason hold = HoldReason::None;  ///< why it held
+  std::string reason;                  ///< the same, with its numbers
+};
+
+/// The budgets of FractureSystemSettings that can stop or defer work.
+enum class Budget {
+  EventsPerStep,   ///< max_events_per_step: impacts skipped this step
+  PiecesPerEvent,  ///< max_pieces_per_event: fewer fracture points, or the body held
+  Debris,          ///< max_debris: old debris removed, or an event allowed fewer pieces
+  Tets,            ///< tet_budget / min_tets_per_body: a body or piece left unbreakable
+  Insertion,       ///< max_inserts_per_step / max_insert_ms_per_step: a swap deferred to a later step
+};
+
+/// Short stable name of a budget, for logs and JSON.
+inline const char* to_string(Budget budget) {
+  switch (budget) {
+    case Budget::EventsPerStep: return "events_per_step";
+    case Budget::PiecesPerEvent: return "pieces_per_event";
+    case Budget::Debris: return "debris";
+    case Budget::Tets: return "tets";
+    case Budget::Insertion: return "insertion";
+  }
+  return "unknown";
+}
+
+/// A budget that was reached, and what it stopped.
+struct BudgetReached {
+  Budget budget = Budget::PiecesPerEvent;
+  std::string message;
+};
+
+/// A failure found during update() (bad input found late, a pipeline that failed): the body
+/// involved, if any, stays unbreakable.
+struct ReportedError {
+  ErrorCode code = ErrorCode::InternalError;
+  BodyId body;  ///< invalid when no single body is involved
+  std::string message;
+};
+
+/// A registered body that was prepared and breaks, but less accurately.
+struct ReportedWarning {
+  WarningCode code = WarningCode::VolumetricLocking;
+  BodyId body;
+  std::string message;
 };
 
 /// The outcome of one FractureSystem::update().
@@ -90,10 +134,10 @@ struct StepReport {
   double insert_ms = 0;     ///< of `ms`, creating pieces' bodies and removing their parents
   int removed_debris = 0;   ///< pieces the debris policy removed (asleep, too old, or to make room under max_debris)
   double removed_debris_mass = 0;  ///< (kg)
-  std::vector<std::string> budgets;   ///< every budget that was reached, with what it stopped
-  std::vector<std::string> errors;    ///< failures (bad input found late); the body involved stays unbreakable
-  std::vector<std::string> warnings;  ///< a registered body that was prepared and breaks, but less accurately (PreparedBody::warnings,
-                                      ///< e.g. volumetric locking for nu close to 0.5); once per body, in the step its preparation ends
+  std::vector<BudgetReached> budgets;   ///< every budget that was reached, with what it stopped
+  std::vector<ReportedError> errors;    ///< failures (bad input found late); the body involved stays unbreakable
+  std::vector<ReportedWarning> warnings;  ///< PreparedBody::warnings of a registered body (e.g. volumetric locking for nu close
+                                          ///< to 0.5); once per body, in the step its preparation ends
   double ms = 0;                      ///< all of update() (ms)
 };
 

@@ -304,12 +304,13 @@ class FractureSystem {
   };
 
   BodyId create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
-                      const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution, std::uint64_t group);
+                      const Eigen::Vector3d& v, const Eigen::Vector3d& w, double friction, double restitution, std::uint64_t group,
+                      const std::string& name);
   int target_tets_for(double volume) const;
   template <class Work>
   std::shared_ptr<PrepareJob> post_preparation(Work&& work);
-  Status attach(Breakable& b, std::shared_ptr<PreparedBody<double>> prepared);
-  Status attach(Breakable& b, Result<PreparedBody<double>>&& prepared);
+  Status attach(BodyId id, Breakable& b, std::shared_ptr<PreparedBody<double>> prepared);
+  Status attach(BodyId id, Breakable& b, Result<PreparedBody<double>>&& prepared);
   void attach_finished_preparations();
   void forget_removed_bodies();
   void collect_candidates(std::vector<Candidate>& out, std::set<BodyId>& touching);
@@ -344,7 +345,8 @@ class FractureSystem {
   double registered_volume_ = 0;  // (m^3) of all registered bodies, for the budget share
   long long steps_ = 0;           // update() calls
   std::uint64_t decisions_ = 0, groups_ = 0;
-  std::vector<std::string> pending_budgets_, pending_errors_, pending_warnings_;
+  std::vector<BudgetReached> pending_budgets_;  // found outside update(), reported by the next one
+  std::vector<ReportedWarning> pending_warnings_;
   std::shared_ptr<ScratchPool> scratch_ = std::make_shared<ScratchPool>();
   StepReport report_;
   Executor* executor_ = nullptr;     // settings_.executor or pool_.get()
@@ -447,7 +449,8 @@ FRACTURE_INLINE int FractureSystem::target_tets_for(double volume) const {
 
 FRACTURE_INLINE BodyId FractureSystem::create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world,
                                                     const Eigen::Vector3d& world_center, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-                                                    double friction, double restitution, std::uint64_t group) {
+                                                    double friction, double restitution, std::uint64_t group,
+                                                    const std::string& name) {
   RigidBodyDesc d;
   d.hulls = shape.hulls;
   d.parts = shape.clouds;
@@ -460,6 +463,7 @@ FRACTURE_INLINE BodyId FractureSystem::create_rigid(const PieceShape& shape, dou
   d.friction = friction;
   d.restitution = restitution;
   d.sibling_group = group;
+  d.name = name;
   return world_.create_body(d);
 }
 
@@ -500,7 +504,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
     b.frame.axes = shape.axes;
     b.frame.moments = shape.moments;
     return create_rigid(shape, mass.mass, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity,
-                        desc.angular_velocity, desc.friction, desc.restitution, 0);
+                        desc.angular_velocity, desc.friction, desc.restitution, 0, desc.name);
   };
   const PrepareSettings prepare = settings_.prepare;
   const Material material = desc.material;
@@ -522,10 +526,10 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
       std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed->num_vertices()));
       for (int i = 0; i < closed->num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed->vertices.row(i).transpose();
       const BodyId body = create(detail::hull_shape(hull, mass, shapes.hull), mass);
-      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
+      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
       if (target < settings_.min_tets_per_body) {
-        pending_budgets_.push_back("tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
-                                   std::to_string(settings_.min_tets_per_body) + ")");
+        pending_budgets_.push_back({Budget::Tets, "tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
+                                   std::to_string(settings_.min_tets_per_body) + ")"});
         return body;
       }
       const Mesher mesher = settings_.mesher;
@@ -556,15 +560,15 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
   const MassProperties<double> mass = mass_properties(mesh, desc.material.density);
   if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::DegenerateElement, "add_body: the mesh has no volume"};
   const BodyId body = create(piece_shape(mesh, mass, principal_frame<double>(mass.inertia), shapes), mass);
-  if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "'"};
+  if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
   if (on_worker) {
     b.job = post_preparation([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
-  } else if (Status s = attach(b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
+  } else if (Status s = attach(body, b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
     if (s.error().code != ErrorCode::BudgetExceeded) {
       world_.destroy_body(body);
       return Error{s.error().code, "add_body: " + s.error().message};
     }
-    pending_budgets_.push_back("'" + desc.name + "': " + s.error().message);
+    pending_budgets_.push_back({Budget::Tets, "'" + desc.name + "': " + s.error().message});
     return body;  // a plain rigid body
   }
   warm_up(b);
@@ -591,7 +595,7 @@ FRACTURE_INLINE void FractureSystem::wait_until_prepared() {
 }
 
 // Makes `b` breakable with its prepared body, within the scene's tet budget.
-FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, std::shared_ptr<PreparedBody<double>> prepared) {
+FRACTURE_INLINE Status FractureSystem::attach(BodyId id, Breakable& b, std::shared_ptr<PreparedBody<double>> prepared) {
   const long long tets = prepared->num_tets();
   if (prepared_tets_ + tets > settings_.tet_budget)
     return Error{ErrorCode::BudgetExceeded, "tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(tets) + " > " +
@@ -600,26 +604,29 @@ FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, std::shared_ptr<Prep
   b.tets = tets;
   b.prepared = std::move(prepared);
   if (b.group == 0)  // a piece inherits its body's material: its body already warned
-    for (const std::string& w : b.prepared->warnings) pending_warnings_.push_back(w);
+    for (const Warning& w : b.prepared->warnings) pending_warnings_.push_back({w.code, id, "'" + b.name + "': " + w.message});
   return {};
 }
 
-FRACTURE_INLINE Status FractureSystem::attach(Breakable& b, Result<PreparedBody<double>>&& prepared) {
+FRACTURE_INLINE Status FractureSystem::attach(BodyId id, Breakable& b, Result<PreparedBody<double>>&& prepared) {
   if (!prepared) return Error{prepared.error().code, "preparation failed, the body stays unbreakable: " + prepared.error().message};
-  return attach(b, std::make_shared<PreparedBody<double>>(std::move(prepared.value())));
+  return attach(id, b, std::make_shared<PreparedBody<double>>(std::move(prepared.value())));
 }
 
-// Where a failed preparation is reported.
-inline void report_preparation(const Status& s, const std::string& name, std::vector<std::string>& budgets, std::vector<std::string>& errors) {
+// Where a failed preparation is reported: a budget, or an error.
+inline void report_preparation(const Status& s, BodyId id, const std::string& name, StepReport& report) {
   if (s) return;
   const std::string message = "'" + name + "': " + s.error().message;
-  (s.error().code == ErrorCode::BudgetExceeded ? budgets : errors).push_back(message);
+  if (s.error().code == ErrorCode::BudgetExceeded)
+    report.budgets.push_back({Budget::Tets, message});
+  else
+    report.errors.push_back({s.error().code, id, message});
 }
 
 FRACTURE_INLINE void FractureSystem::attach_finished_preparations() {
   for (auto& [id, b] : bodies_)
     if (b.job && b.job->is_done()) {
-      report_preparation(attach(b, std::move(*b.job->result)), b.name, report_.budgets, report_.errors);
+      report_preparation(attach(id, b, std::move(*b.job->result)), id, b.name, report_);
       b.job.reset();
       if (b.prepared) report_.prepared.push_back(id);
       if (b.group == 0) warm_up(b);
@@ -690,8 +697,9 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
     if (bodies_.count(e.b)) add(e.b, e.a, e.inverse_mass_a, e.point, -e.normal, -e.impulse, e.step);
   }
   if (bad_events > 0)
-    report_.errors.push_back("contact events: " + std::to_string(bad_events) +
-                             " with a NaN/Inf value (or a negative inverse mass) from the engine ignored; first: the " + first_bad);
+    report_.errors.push_back({ErrorCode::NonFiniteValue, BodyId{},
+                              "contact events: " + std::to_string(bad_events) +
+                                  " with a NaN/Inf value (or a negative inverse mass) from the engine ignored; first: the " + first_bad});
   const double step = world_.step_size() * (last_step + 1);
   const double resting = settings_.resting_factor * world_.gravity().norm() * step;
 
@@ -899,14 +907,14 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   Breakable& b = bodies_.find(c.body)->second;
   if (!b.prepared) {
     if (b.job) {
-      report_.unbroken.push_back({c.body, c.speed_change, 0, "still being prepared"});
+      report_.unbroken.push_back({c.body, c.speed_change, 0, HoldReason::StillPreparing, "still being prepared"});
       return false;
     }
     if (!b.lazy_mesh) return false;  // its preparation failed before: unbreakable
     if (prepared_tets_ + b.lazy_mesh->num_tets() > settings_.tet_budget) {
-      report_.budgets.push_back("tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(b.lazy_mesh->num_tets()) + " > " +
-                                std::to_string(settings_.tet_budget) + " prepared tets; a piece was not evaluated");
-      report_.unbroken.push_back({c.body, c.speed_change, 0, "tet budget"});
+      report_.budgets.push_back({Budget::Tets, "tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(b.lazy_mesh->num_tets()) + " > " +
+                                std::to_string(settings_.tet_budget) + " prepared tets; a piece was not evaluated"});
+      report_.unbroken.push_back({c.body, c.speed_change, 0, HoldReason::TetBudget, "tet budget"});
       return false;
     }
   }
@@ -937,8 +945,9 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   bs.max_pieces = std::max(2, std::min(settings_.max_pieces_per_event, settings_.max_debris + (debris_.contains(c.body) ? 1 : 0)));
   if (bs.max_pieces < bs.fracture.max_points)
     report_.budgets.push_back(bs.max_pieces < settings_.max_pieces_per_event
-                                  ? "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may make " + std::to_string(bs.max_pieces)
-                                  : "pieces per event: " + std::to_string(bs.max_pieces));
+                                  ? BudgetReached{Budget::Debris, "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may make " +
+                                                                      std::to_string(bs.max_pieces)}
+                                  : BudgetReached{Budget::PiecesPerEvent, "pieces per event: " + std::to_string(bs.max_pieces)});
 
   f.job = std::make_shared<BreakJob>();
   auto run = [job = f.job, prepared = b.prepared, lazy = b.lazy_mesh, ahead = b.ahead, material = b.material, prepare = settings_.prepare,
@@ -1024,24 +1033,24 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
   Breakable& b = found->second;
   b.breaking = false;
   if (!out.preparation) {
-    report_preparation(out.preparation, b.name, report_.budgets, report_.errors);
+    report_preparation(out.preparation, f.body, b.name, report_);
     b.lazy_mesh.reset();
     b.ahead.reset();
     return;
   }
   if (!out.broken) {
-    report_.errors.push_back(out.broken.error().message);
+    report_.errors.push_back({out.broken.error().code, f.body, "'" + b.name + "': " + out.broken.error().message});
     return;
   }
   std::shared_ptr<BrokenBody> broken = std::move(out.broken.value());
-  if (!broken->budget.empty()) report_.budgets.push_back(broken->budget);
+  if (!broken->budget.empty()) report_.budgets.push_back({Budget::PiecesPerEvent, broken->budget});
   if (!broken->broken) {
     if (out.prepared) {  // keep the piece's preparation for its next impact
-      report_preparation(attach(b, out.prepared), b.name, report_.budgets, report_.errors);
+      report_preparation(attach(f.body, b, out.prepared), f.body, b.name, report_);
       b.lazy_mesh.reset();
       b.ahead.reset();
     }
-    report_.unbroken.push_back({f.body, f.event.speed_change, broken->strain_energy, broken->reason});
+    report_.unbroken.push_back({f.body, f.event.speed_change, broken->strain_energy, broken->hold, broken->reason});
     return;
   }
   b.breaking = true;  // until its swap
@@ -1134,6 +1143,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
     d.friction = parent.friction;
     d.restitution = parent.restitution;
     d.sibling_group = group;
+    d.name = parent.name + ", piece " + std::to_string(i);
     d.small_debris = policy.small_size > 0 && size < policy.small_size;
     descs.push_back(std::move(d));
     index.push_back(i);
@@ -1147,7 +1157,8 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   for (size_t k = 0; k < descs.size(); ++k) {
     PieceBody& pb = event.pieces[index[k]];
     if (!ids[k].valid()) {
-      report_.errors.push_back("the World refused piece " + std::to_string(index[k]) + " of a fracture event");
+      report_.errors.push_back({ErrorCode::InvalidArgument, f.body,
+                                "the World refused piece " + std::to_string(index[k]) + " of '" + parent.name + "': " + world_.last_error()});
       pb.breakable = false;
       continue;
     }
@@ -1198,8 +1209,8 @@ FRACTURE_INLINE void FractureSystem::make_room(int count) {
   };
   const std::vector<BodyId> victims = debris_.oldest_smallest(excess, in_flight);
   for (BodyId id : victims) remove_debris(id);
-  report_.budgets.push_back("debris: " + std::to_string(settings_.max_debris) + " live pieces; the " + std::to_string(victims.size()) +
-                            " oldest removed");
+  report_.budgets.push_back({Budget::Debris, "debris: " + std::to_string(settings_.max_debris) + " live pieces; the " + std::to_string(victims.size()) +
+                            " oldest removed"});
 }
 
 FRACTURE_INLINE void FractureSystem::remove_debris(BodyId id) {
@@ -1250,8 +1261,8 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
     int decided = 0;
     for (Candidate& c : candidates) {
       if (decided >= settings_.max_events_per_step) {
-        report_.budgets.push_back("events per step: " + std::to_string(settings_.max_events_per_step) + " reached, " +
-                                  std::to_string(candidates.size() - static_cast<size_t>(decided)) + " impacts skipped");
+        report_.budgets.push_back({Budget::EventsPerStep, "events per step: " + std::to_string(settings_.max_events_per_step) + " reached, " +
+                                  std::to_string(candidates.size() - static_cast<size_t>(decided)) + " impacts skipped"});
         break;
       }
       if (decide(c)) ++decided;
@@ -1275,21 +1286,19 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
     in_flight_.erase(std::remove_if(in_flight_.begin(), in_flight_.end(), [](const InFlight& f) { return f.finished; }), in_flight_.end());
     report_.in_flight = static_cast<int>(in_flight_.size());
     if (report_.deferred_pieces > 0)
-      report_.budgets.push_back("insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
-                                (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")");
+      report_.budgets.push_back({Budget::Insertion, "insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
+                                (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")"});
     apply_debris_policy();
     remember_velocities(touching);
   } catch (const std::exception& e) {
-    report_.errors.push_back(std::string("update: ") + e.what());
+    report_.errors.push_back({ErrorCode::InternalError, BodyId{}, std::string("update: ") + e.what()});
   } catch (...) {
-    report_.errors.push_back("update: unknown exception");
+    report_.errors.push_back({ErrorCode::InternalError, BodyId{}, "update: unknown exception"});
   }
   world_.clear_contact_events();
   for (auto& m : pending_budgets_) report_.budgets.push_back(std::move(m));
-  for (auto& m : pending_errors_) report_.errors.push_back(std::move(m));
   for (auto& m : pending_warnings_) report_.warnings.push_back(std::move(m));
   pending_budgets_.clear();
-  pending_errors_.clear();
   pending_warnings_.clear();
   report_.ms = detail::elapsed_ms(t0);
   return report_;
