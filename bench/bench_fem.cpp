@@ -87,8 +87,9 @@ struct Row {
 
 // One (mesh, backend) configuration: prepare (median of runs), load, linear and corotational
 // solves (medians). Run in a child process so that its memory peak is its own.
-int run_config(const TetMesh<double>& mesh_value, const Eigen::Vector3d& contact_point, int target, SolverBackend backend, const Material& material_value, int runs,
-               double budget_s, double patch_radius, const SolveSettings& base, bool can_reset_peak, std::vector<Row>& rows) {
+int run_config(const TetMesh<double>& mesh_value, const Eigen::Vector3d& contact_point, int target, SolverBackend backend,
+               const Material& material_value, int runs, double budget_s, double patch_radius, const SolveSettings& base, bool can_reset_peak,
+               std::vector<Row>& rows) {
   const TetMesh<double>* mesh = &mesh_value;
   const Material* material = &material_value;
   const double v = std::sqrt(2 * 9.81 * 1.0);
@@ -160,13 +161,14 @@ int run_config(const TetMesh<double>& mesh_value, const Eigen::Vector3d& contact
     row.body_mb = static_cast<double>(body->memory_bytes()) / (1024.0 * 1024.0);
     rows.push_back(row);
     const auto& t = body->timings;
-    std::printf("%6d tets %5d nodes %-10s %-12s prepare %8.1f ms (elements %.1f, pattern %.1f, assembly %.1f, analyze %.1f, factor %.1f; "
-                "median of %d) | load %.2f ms | solve %7.2f ms (median of %d, %d it, %d CG it, residual %.1e%s) | energy %.2f ms | "
-                "E_S %.6e J | peak RSS +%.1f MB over the mesh, %.1f MB in all (body %.1f MB) | t_c %.3e s, patch %.3e m (%d nodes)\n",
-                row.tets, row.nodes, row.backend.c_str(), row.mode.c_str(), row.prepare_ms, t.elements, t.system.pattern,
-                t.system.assembly, t.system.analyze, t.system.factorize, row.runs, load_ms, row.solve_ms, runs, sol->iterations,
-                sol->inner_iterations, sol->residual, sol->converged ? "" : ", NOT CONVERGED", energy_ms, row.energy, row.peak_mb,
-                row.peak_abs_mb, row.body_mb, load->patches[0].contact_time, load->patches[0].patch_radius, load->patches[0].nodes);
+    std::printf(
+        "%6d tets %5d nodes %-10s %-12s prepare %8.1f ms (elements %.1f, pattern %.1f, assembly %.1f, analyze %.1f, factor %.1f; "
+        "median of %d) | load %.2f ms | solve %7.2f ms (median of %d, %d it, %d CG it, residual %.1e%s) | energy %.2f ms | "
+        "E_S %.6e J | peak RSS +%.1f MB over the mesh, %.1f MB in all (body %.1f MB) | t_c %.3e s, patch %.3e m (%d nodes)\n",
+        row.tets, row.nodes, row.backend.c_str(), row.mode.c_str(), row.prepare_ms, t.elements, t.system.pattern, t.system.assembly, t.system.analyze,
+        t.system.factorize, row.runs, load_ms, row.solve_ms, runs, sol->iterations, sol->inner_iterations, sol->residual,
+        sol->converged ? "" : ", NOT CONVERGED", energy_ms, row.energy, row.peak_mb, row.peak_abs_mb, row.body_mb, load->patches[0].contact_time,
+        load->patches[0].patch_radius, load->patches[0].nodes);
     std::fflush(stdout);
   }
   return 0;
@@ -174,17 +176,17 @@ int run_config(const TetMesh<double>& mesh_value, const Eigen::Vector3d& contact
 
 std::string serialize(const Row& r) {
   char buffer[512];
-  std::snprintf(buffer, sizeof buffer, "%d %d %d %s %s %.17g %.17g %.17g %.17g %.17g %.17g %d %.17g %.17g %.17g %d\n", r.target, r.tets,
-                r.nodes, r.backend.c_str(), r.mode.c_str(), r.prepare_ms, r.solve_ms, r.energy, r.iterations, r.inner, r.residual,
-                r.converged ? 1 : 0, r.peak_mb, r.peak_abs_mb, r.body_mb, r.runs);
+  std::snprintf(buffer, sizeof buffer, "%d %d %d %s %s %.17g %.17g %.17g %.17g %.17g %.17g %d %.17g %.17g %.17g %d\n", r.target, r.tets, r.nodes,
+                r.backend.c_str(), r.mode.c_str(), r.prepare_ms, r.solve_ms, r.energy, r.iterations, r.inner, r.residual, r.converged ? 1 : 0,
+                r.peak_mb, r.peak_abs_mb, r.body_mb, r.runs);
   return buffer;
 }
 
 bool deserialize(const std::string& line, Row& r) {
   std::istringstream ss(line);
   int converged = 0;
-  ss >> r.target >> r.tets >> r.nodes >> r.backend >> r.mode >> r.prepare_ms >> r.solve_ms >> r.energy >> r.iterations >> r.inner >>
-      r.residual >> converged >> r.peak_mb >> r.peak_abs_mb >> r.body_mb >> r.runs;
+  ss >> r.target >> r.tets >> r.nodes >> r.backend >> r.mode >> r.prepare_ms >> r.solve_ms >> r.energy >> r.iterations >> r.inner >> r.residual >>
+      converged >> r.peak_mb >> r.peak_abs_mb >> r.body_mb >> r.runs;
   r.converged = converged != 0;
   return static_cast<bool>(ss);
 }
@@ -247,8 +249,8 @@ int main(int argc, char** argv) {
   }
   if (flank < 0) surface->vertices.col(0).maxCoeff(&flank);
   const Eigen::Vector3d contact_point = surface->vertices.row(flank).transpose();
-  std::printf("impact: the body falls 1 m on its side; contact at (%.4f, %.4f, %.4f) m, impulse along -x\n", contact_point.x(),
-              contact_point.y(), contact_point.z());
+  std::printf("impact: the body falls 1 m on its side; contact at (%.4f, %.4f, %.4f) m, impulse along -x\n", contact_point.x(), contact_point.y(),
+              contact_point.z());
 
   std::vector<Row> rows;
   for (const int target : targets) {
@@ -276,7 +278,8 @@ int main(int argc, char** argv) {
       if (pid == 0) {
         close(fds[0]);
         std::vector<Row> mine;
-        const int status = run_config(mesh.value(), contact_point, target, backend, material.value(), runs, budget_s, patch_radius, base, can_reset_peak, mine);
+        const int status =
+            run_config(mesh.value(), contact_point, target, backend, material.value(), runs, budget_s, patch_radius, base, can_reset_peak, mine);
         std::fflush(stdout);
         std::string text;
         for (const Row& r : mine) text += serialize(r);
@@ -314,12 +317,13 @@ int main(int argc, char** argv) {
     if (r.target == finest) reference[r.backend + "/" + r.mode] = r.energy;
   if (!csv_path.empty()) {
     std::ofstream csv(csv_path);
-    csv << "target_tets,tets,nodes,backend,mode,prepare_ms,solve_ms,iterations,cg_iterations,energy_J,energy_error,peak_rss_mb,peak_rss_total_mb,runs\n";
+    csv << "target_tets,tets,nodes,backend,mode,prepare_ms,solve_ms,iterations,cg_iterations,energy_J,energy_error,peak_rss_mb,peak_rss_total_mb,"
+           "runs\n";
     for (const Row& r : rows) {
       const double ref = reference[r.backend + "/" + r.mode];
-      csv << r.target << ',' << r.tets << ',' << r.nodes << ',' << r.backend << ',' << r.mode << ',' << r.prepare_ms << ',' << r.solve_ms
-          << ',' << r.iterations << ',' << r.inner << ',' << r.energy << ',' << (ref > 0 ? std::abs(r.energy - ref) / ref : 0.0) << ','
-          << r.peak_mb << ',' << r.peak_abs_mb << ',' << r.runs << '\n';
+      csv << r.target << ',' << r.tets << ',' << r.nodes << ',' << r.backend << ',' << r.mode << ',' << r.prepare_ms << ',' << r.solve_ms << ','
+          << r.iterations << ',' << r.inner << ',' << r.energy << ',' << (ref > 0 ? std::abs(r.energy - ref) / ref : 0.0) << ',' << r.peak_mb << ','
+          << r.peak_abs_mb << ',' << r.runs << '\n';
     }
     std::printf("wrote %s\n", csv_path.c_str());
   }

@@ -56,7 +56,8 @@ NaiveOutcome naive_loop(const fracture::TetMesh<double>& mesh, const fracture::S
     }
     if (t < 0) break;
     points.push_back(fracture::uniform_point_in_tet<double>(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
-                                                            mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose(), rng));
+                                                            mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose(),
+                                                            rng));
     ++in_tet[static_cast<size_t>(t)];
     for (int n = 0; n < N; ++n) {  // whole partition
       double best = std::numeric_limits<double>::infinity();
@@ -78,7 +79,8 @@ NaiveOutcome naive_loop(const fracture::TetMesh<double>& mesh, const fracture::S
         x[static_cast<size_t>(q)] = mesh.nodes.row(ids[static_cast<size_t>(q)]).transpose();
       }
       if (o[0] == o[1] && o[1] == o[2] && o[2] == o[3]) continue;
-      fracture::split_tet<double>(e, ids, x, o, [&](int i) { return points[static_cast<size_t>(i)]; }, split, scratch);
+      fracture::split_tet<double>(
+          e, ids, x, o, [&](int i) { return points[static_cast<size_t>(i)]; }, split, scratch);
       area += scratch.crack_area();
     }
     if (k >= 1 && Gc * area > settings.eta * energy.total) break;
@@ -136,8 +138,8 @@ int main(int argc, char** argv) {
     out << "tets,target_pieces,pieces,points,toughness,ms_solve,ms_points,ms_split,ms_pieces,ms_velocity,ms_total,"
            "naive_ms,naive_ratio,voro_ms,voro_ratio\n";
   }
-  std::printf("%8s %7s %7s %7s %10s | %8s %8s %8s %8s %8s %9s | %10s %7s | %8s %6s\n", "tets", "target", "pieces", "points",
-              "Gc J/m^2", "solve", "points", "split", "pieces", "velocity", "total ms", "naive ms", "ratio", "voro ms", "ratio");
+  std::printf("%8s %7s %7s %7s %10s | %8s %8s %8s %8s %8s %9s | %10s %7s | %8s %6s\n", "tets", "target", "pieces", "points", "Gc J/m^2", "solve",
+              "points", "split", "pieces", "velocity", "total ms", "naive ms", "ratio", "voro ms", "ratio");
   for (int resolution : resolutions) {
     fracture::TetrahedralizeSettings ms;
     ms.target_tets = resolution;
@@ -207,13 +209,11 @@ int main(int argc, char** argv) {
         const NaiveOutcome n = naive_loop(body.mesh, energy, settings.toughness, settings);
         naive_ms = n.ms;
         naive_ratio = n.ms / (median(t_points) + median(t_split));
-        if (n.points != r.points)
-          std::fprintf(stderr, "warning: naive loop stopped at %d points, the library at %d\n", n.points, r.points);
+        if (n.points != r.points) std::fprintf(stderr, "warning: naive loop stopped at %d points, the library at %d\n", n.points, r.points);
       }
       std::vector<Vec3> cell_points;
       fracture::Rng rng(7);
-      for (int i = 0; i < r.points; ++i)
-        cell_points.push_back(lo + Vec3(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(hi - lo));
+      for (int i = 0; i < r.points; ++i) cell_points.push_back(lo + Vec3(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(hi - lo));
       std::vector<double> t_voro;
       double voro_volume = 0;
       for (int run = 0; run < runs; ++run) t_voro.push_back(voro_cells_ms(cell_points, lo, hi, &voro_volume));
@@ -223,13 +223,13 @@ int main(int argc, char** argv) {
                   median(t_velocity), median(t_total), naive_ms, naive_ratio, median(t_voro), voro_ratio);
       std::fflush(stdout);
       if (out)
-        out << body.num_tets() << ',' << target << ',' << r.pieces.size() << ',' << r.points << ',' << settings.toughness << ','
-            << median(t_solve) << ',' << median(t_points) << ',' << median(t_split) << ',' << median(t_pieces) << ','
-            << median(t_velocity) << ',' << median(t_total) << ',' << naive_ms << ',' << naive_ratio << ',' << median(t_voro) << ','
-            << voro_ratio << '\n';
+        out << body.num_tets() << ',' << target << ',' << r.pieces.size() << ',' << r.points << ',' << settings.toughness << ',' << median(t_solve)
+            << ',' << median(t_points) << ',' << median(t_split) << ',' << median(t_pieces) << ',' << median(t_velocity) << ',' << median(t_total)
+            << ',' << naive_ms << ',' << naive_ratio << ',' << median(t_voro) << ',' << voro_ratio << '\n';
     }
   }
-  std::printf("naive ratio: naive loop time / the library's points + split time for the same event.\n"
-              "voro ratio: voro++ time for as many cells / the library's points + split + pieces time.\n");
+  std::printf(
+      "naive ratio: naive loop time / the library's points + split time for the same event.\n"
+      "voro ratio: voro++ time for as many cells / the library's points + split + pieces time.\n");
   return 0;
 }

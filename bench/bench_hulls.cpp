@@ -128,8 +128,8 @@ std::vector<std::vector<Vec3>> piece_clouds(const std::string& mesh_path, int te
   in.impact.body_velocity = Vec3(0, 0, -6.0);
   in.motion.center = body.mass.center;
   fracture::BreakSettings settings;
-  settings.cap_energy = false;         // as bench_fracture: the energy of the solve
-  settings.collision_shapes = false;   // the hulls are what this benchmark times, below
+  settings.cap_energy = false;        // as bench_fracture: the energy of the solve
+  settings.collision_shapes = false;  // the hulls are what this benchmark times, below
   settings.fracture.max_points = 4 * target + 64;
   settings.fracture.min_piece_volume_fraction = 1e-6;
   settings.fracture.tensile_strength = 0;  // energy alone decides (bench_fracture does the same)
@@ -190,8 +190,8 @@ int main(int argc, char** argv) {
   bullet.inner_radius_fraction = ours.inner_radius_fraction;
   bullet.max_vertices = max_vertices;
 
-  std::vector<double> t_qhull, t_reused, t_exact, t_bullet, t_bullet_faces, n_points, n_input, q_vertices, q_faces, b_vertices, b_faces,
-      q_margin, b_margin, q_poly, q_surface, b_poly, b_surface;
+  std::vector<double> t_qhull, t_reused, t_exact, t_bullet, t_bullet_faces, n_points, n_input, q_vertices, q_faces, b_vertices, b_faces, q_margin,
+      b_margin, q_poly, q_surface, b_poly, b_surface;
   int failures = 0;
   for (const std::vector<Vec3>& cloud : clouds) {
     auto probe = fracture::collision_hull(cloud, ours);
@@ -210,20 +210,21 @@ int main(int argc, char** argv) {
       continue;
     }
     const ConvexHull& bh = bullet_hull.value();
-    const std::vector<double> t = median_us(runs, {
-        [&] { (void)fracture::collision_hull(cloud, ours); },
-        [&] {
-          thread_local fracture::detail::QhullContext context;  // one qhT for all calls instead of one per call
-          (void)fracture::detail::collision_hull(cloud, ours, context);
-        },
-        [&] { (void)fracture::collision_hull(cloud, exact); },
-        [&] { (void)fracture::bullet::shrink_hull(cloud, bullet); },
-        [&] {  // what a consumer that needs faces and planes (ODE, SAT) adds to Bullet's path: one more hull
-          const fracture::bullet::ShrunkHull h = fracture::bullet::shrink_hull(cloud, bullet);
-          btConvexHullComputer faces;
-          faces.compute(h.vertices[0].data(), static_cast<int>(sizeof(Vec3)), static_cast<int>(h.vertices.size()), 0, 0);
-        },
-    });
+    const std::vector<double> t =
+        median_us(runs, {
+                            [&] { (void)fracture::collision_hull(cloud, ours); },
+                            [&] {
+                              thread_local fracture::detail::QhullContext context;  // one qhT for all calls instead of one per call
+                              (void)fracture::detail::collision_hull(cloud, ours, context);
+                            },
+                            [&] { (void)fracture::collision_hull(cloud, exact); },
+                            [&] { (void)fracture::bullet::shrink_hull(cloud, bullet); },
+                            [&] {  // what a consumer that needs faces and planes (ODE, SAT) adds to Bullet's path: one more hull
+                              const fracture::bullet::ShrunkHull h = fracture::bullet::shrink_hull(cloud, bullet);
+                              btConvexHullComputer faces;
+                              faces.compute(h.vertices[0].data(), static_cast<int>(sizeof(Vec3)), static_cast<int>(h.vertices.size()), 0, 0);
+                            },
+                        });
     t_qhull.push_back(t[0]);
     t_reused.push_back(t[1]);
     t_exact.push_back(t[2]);
@@ -244,10 +245,10 @@ int main(int argc, char** argv) {
     b_surface.push_back(volumes(bh).surface / v_exact);
   }
 
-  std::printf("%d pieces of %s (%d tets), margin %g m, max_vertices %d, %d runs per piece; %d pieces skipped\n", pieces,
-              mesh_path.c_str(), tets, margin, max_vertices, runs, failures);
-  std::printf("piece points: median %.0f, max %.0f; exact hull vertices: median %.0f, max %.0f\n", median(n_points),
-              quantile(n_points, 1), median(n_input), quantile(n_input, 1));
+  std::printf("%d pieces of %s (%d tets), margin %g m, max_vertices %d, %d runs per piece; %d pieces skipped\n", pieces, mesh_path.c_str(), tets,
+              margin, max_vertices, runs, failures);
+  std::printf("piece points: median %.0f, max %.0f; exact hull vertices: median %.0f, max %.0f\n", median(n_points), quantile(n_points, 1),
+              median(n_input), quantile(n_input, 1));
   std::printf("%-34s %9s %9s %9s %9s\n", "CPU us per piece", "median", "p90", "max", "total ms");
   auto row = [](const char* name, const std::vector<double>& t) {
     double total = 0;

@@ -70,8 +70,7 @@ ConvexHull ready_hull(const std::vector<Vec3>& points, double margin) {
   btConvexHullComputer hull;
   hull.compute(points[0].data(), int(sizeof(Vec3)), int(points.size()), 0, 0);
   ConvexHull h;
-  for (int v = 0; v < hull.vertices.size(); ++v)
-    h.vertices.push_back(points[std::size_t(hull.original_vertex_index[v])]);
+  for (int v = 0; v < hull.vertices.size(); ++v) h.vertices.push_back(points[std::size_t(hull.original_vertex_index[v])]);
   h.margin = margin;
   h.inner_radius = INFINITY;
   for (int f = 0; f < hull.faces.size(); ++f) {
@@ -183,17 +182,18 @@ Figures measure(const char* engine, const MakeWorld& make_world, const Descs& d,
     }
   }
   const Figures f{median(t[0]), median(t[2]), median(t[1]), median(t[3])};
-  std::printf("%-6s ready hulls (%d-%d vertices): %7.1f us/body create_bodies, %7.1f one by one\n", engine,
-              d.min_vertices, d.max_vertices, f.ready, f.ready_one_by_one);
-  std::printf("%-6s point clouds:                 %7.1f us/body create_bodies, %7.1f one by one (%.0fx ready)\n",
-              engine, f.cloud, f.cloud_one_by_one, f.cloud / f.ready);
+  std::printf("%-6s ready hulls (%d-%d vertices): %7.1f us/body create_bodies, %7.1f one by one\n", engine, d.min_vertices, d.max_vertices, f.ready,
+              f.ready_one_by_one);
+  std::printf("%-6s point clouds:                 %7.1f us/body create_bodies, %7.1f one by one (%.0fx ready)\n", engine, f.cloud, f.cloud_one_by_one,
+              f.cloud / f.ready);
   return f;
 }
 
 void print_json(const char* engine, const Figures& f, bool last) {
-  std::printf("\"%s\":{\"ready_us_per_body\":%.2f,\"cloud_us_per_body\":%.2f,\"ready_one_by_one_us_per_body\":%.2f,"
-              "\"cloud_one_by_one_us_per_body\":%.2f}%s",
-              engine, f.ready, f.cloud, f.ready_one_by_one, f.cloud_one_by_one, last ? "" : ",");
+  std::printf(
+      "\"%s\":{\"ready_us_per_body\":%.2f,\"cloud_us_per_body\":%.2f,\"ready_one_by_one_us_per_body\":%.2f,"
+      "\"cloud_one_by_one_us_per_body\":%.2f}%s",
+      engine, f.ready, f.cloud, f.ready_one_by_one, f.cloud_one_by_one, last ? "" : ",");
 }
 
 }  // namespace

@@ -57,10 +57,10 @@ int main(int argc, char** argv) {
   const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 
   const std::string name = std::filesystem::path(mesh_path).filename().string();
-  std::printf("%s, target %d: %d tets, cell %.4g m, %d pass(es); median of %d: total %.1f ms "
-              "(surface checks %.1f, signed distance %.1f, stuffing %.1f); peak RSS %.1f MB\n",
-              name.c_str(), target, tets, report.cell_size, report.passes, runs, median(total), median(checks), median(distance),
-              median(stuffing), peak_mb);
+  std::printf(
+      "%s, target %d: %d tets, cell %.4g m, %d pass(es); median of %d: total %.1f ms "
+      "(surface checks %.1f, signed distance %.1f, stuffing %.1f); peak RSS %.1f MB\n",
+      name.c_str(), target, tets, report.cell_size, report.passes, runs, median(total), median(checks), median(distance), median(stuffing), peak_mb);
   fracture::tools::JsonLine json;
   json.add("mesh", name).add("target_tets", target).add("tets", tets).add("cell", report.cell_size).add("passes", report.passes);
   json.add("runs", runs).add("ms_total", median(total)).add("ms_surface", median(checks)).add("ms_distance", median(distance));

@@ -99,9 +99,9 @@ std::vector<Drop> make_drops(int n, std::uint64_t seed) {
     d.position = Vec3((i % side - 0.5 * (side - 1)) * spacing, (i / side - 0.5 * (side - 1)) * spacing, 2.0 + 6.0 * u);
     // Uniform random rotation (Shoemake).
     const double a = rng.uniform(), b = 2 * M_PI * rng.uniform(), c = 2 * M_PI * rng.uniform();
-    d.orientation = Eigen::Quaterniond(std::sqrt(a) * std::cos(c), std::sqrt(1 - a) * std::sin(b), std::sqrt(1 - a) * std::cos(b),
-                                       std::sqrt(a) * std::sin(c))
-                        .normalized();
+    d.orientation =
+        Eigen::Quaterniond(std::sqrt(a) * std::cos(c), std::sqrt(1 - a) * std::sin(b), std::sqrt(1 - a) * std::cos(b), std::sqrt(a) * std::sin(c))
+            .normalized();
     d.seed = seed * 1000 + static_cast<std::uint64_t>(i);
     drops.push_back(d);
   }
@@ -182,12 +182,12 @@ struct RainRun {
   std::vector<fracture::FractureTimings> events;
   int events_depth1 = 0, pieces_created = 0, skipped_by_budget = 0, unbroken = 0;
   int bodies_end = 0, debris_end = 0, max_contacts = 0;
-  double max_piece_speed = 0;    // fastest piece at insertion (m/s, world)
-  double max_speed_ratio = 0;    // the largest (fastest piece of an event) / (its impact's speed change)
-  double dissipated = 0;         // E_S - E_F the pieces did not receive, all events (J)
+  double max_piece_speed = 0;  // fastest piece at insertion (m/s, world)
+  double max_speed_ratio = 0;  // the largest (fastest piece of an event) / (its impact's speed change)
+  double dissipated = 0;       // E_S - E_F the pieces did not receive, all events (J)
   std::map<std::string, int> unbroken_reasons;
-  double register_ms = 0;        // registering every body (ms)
-  fracture::BodyState first;     // the first body right after creation (consistency check)
+  double register_ms = 0;                             // registering every body (ms)
+  fracture::BodyState first;                          // the first body right after creation (consistency check)
   std::uint64_t hash = fracture::detail::kFnvOffset;  // of every event's pieces, in order
   std::string error;
 };
@@ -295,13 +295,13 @@ RainRun run_rain(const std::string& engine, Mode mode, const fracture::FractureS
 // ---- preparation: synchronous against the worker ----------------------------------------------
 
 struct PrepareRun {
-  std::vector<double> add_ms;      // per add_body (ms): what the game thread stalls
-  std::vector<double> step_ms;     // per step: engine + update (ms)
-  std::vector<char> event;         // per step
-  int steps_until_prepared = -1;   // steps until every body was prepared (-1: not within the run)
-  double ms_until_prepared = 0;    // wall time from the first add_body until then
-  int first_impact = -1;           // the first step with a fracture event or an unbroken impact
-  int unprepared_hits = 0;         // impacts on a body still being prepared (it could not break)
+  std::vector<double> add_ms;     // per add_body (ms): what the game thread stalls
+  std::vector<double> step_ms;    // per step: engine + update (ms)
+  std::vector<char> event;        // per step
+  int steps_until_prepared = -1;  // steps until every body was prepared (-1: not within the run)
+  double ms_until_prepared = 0;   // wall time from the first add_body until then
+  int first_impact = -1;          // the first step with a fracture event or an unbroken impact
+  int unprepared_hits = 0;        // impacts on a body still being prepared (it could not break)
   int events = 0;
   double surface_checks_ms = 0, surface_hull_ms = 0;  // one prepare_closed_surface; one create_body of the surface's hull
   std::string error;
@@ -394,7 +394,7 @@ struct EngineSummary {  // one engine, one repetition
   double worker_steps_until = 0, worker_unprepared_hits = 0, sync_events = 0, worker_events = 0, prepare_window = 0;
   double ratio_overhead = 0, contacts_mean = 0;
   double update_bookkeeping = 0, update_analysed = 0, analysed_steps = 0;  // update() on quiet steps without / with an unbroken impact
-  double surface_checks_ms = 0, surface_hull_ms = 0;  // what a worker add_body still does on the game thread
+  double surface_checks_ms = 0, surface_hull_ms = 0;                       // what a worker add_body still does on the game thread
   // Per second of simulated time, steps without an event: rigid step, breakable engine, update (ms);
   // live debris and moving bodies (rigid rain, breakable rain) at the end of the second.
   std::vector<double> sec_rigid, sec_engine, sec_update, sec_debris, sec_rigid_moving, sec_moving, sec_asleep;
@@ -408,35 +408,71 @@ struct Field {
 };
 const std::vector<Field>& fields() {
   using S = EngineSummary;
-  static const std::vector<Field> f = {
-      {"steps", nullptr, &S::steps}, {"event_steps", nullptr, &S::event_steps}, {"events", nullptr, &S::events},
-      {"events_depth1", nullptr, &S::events_depth1}, {"pieces_created", nullptr, &S::pieces}, {"debris_end", nullptr, &S::debris_end},
-      {"impacts_skipped_by_event_budget_steps", nullptr, &S::skipped}, {"unbroken_impacts", nullptr, &S::unbroken},
-      {"max_contact_events_per_step", nullptr, &S::max_contacts},
-      {"rigid_step_ms", &S::rigid, nullptr}, {"rigid_step_ms_all", &S::rigid_all, nullptr}, {"idle_step_ms", &S::idle, nullptr},
-      {"idle_update_ms", &S::idle_update, nullptr}, {"broken_step_ms", &S::broken, nullptr}, {"broken_engine_ms", &S::broken_engine, nullptr},
-      {"broken_update_ms", &S::broken_update, nullptr}, {"broken_step_ms_all", &S::broken_all, nullptr},
-      {"event_step_ms", &S::event_step, nullptr}, {"ratio", &S::ratio, nullptr}, {"ratio_system_only", &S::ratio_system, nullptr},
-      {"ratio_engine", &S::ratio_engine, nullptr}, {"ratio_idle", &S::ratio_idle, nullptr}, {"ratio_all_steps", &S::ratio_all, nullptr},
-      {"event_ms_median", &S::event_median, nullptr}, {"event_ms_max", &S::event_max, nullptr},
-      {"event_prepare_ms", &S::ph_prepare, nullptr}, {"event_load_ms", &S::ph_load, nullptr}, {"event_solve_ms", &S::ph_solve, nullptr},
-      {"event_points_ms", &S::ph_points, nullptr}, {"event_split_ms", &S::ph_split, nullptr}, {"event_pieces_ms", &S::ph_pieces, nullptr},
-      {"event_velocity_ms", &S::ph_velocity, nullptr}, {"event_world_ms", &S::ph_world, nullptr}, {"event_shapes_ms", &S::ph_shapes, nullptr},
-      {"event_wait_ms", &S::ph_wait, nullptr}, {"p99_step_ms", &S::p99_step, nullptr}, {"max_step_ms", &S::max_step, nullptr},
-      {"p99_step_ms_no_policy", &S::p99_step_off, nullptr}, {"max_step_ms_no_policy", &S::max_step_off, nullptr},
-      {"quiet_ratio_no_policy", &S::quiet_ratio_off, nullptr}, {"debris_end_no_policy", nullptr, &S::debris_end_off},
-      {"register_ms_per_body", &S::register_per_body, nullptr}, {"rigid_create_ms_per_body", &S::rigid_register_per_body, nullptr},
-      {"sync_add_body_ms_median", &S::sync_add_median, nullptr}, {"sync_add_body_ms_total", &S::sync_add_total, nullptr},
-      {"sync_step_ms_same_steps", &S::sync_step, nullptr}, {"worker_add_body_ms_median", &S::worker_add_median, nullptr},
-      {"worker_add_body_ms_total", &S::worker_add_total, nullptr}, {"worker_step_ms_while_preparing", &S::worker_step, nullptr},
-      {"worker_steps_until_prepared", &S::worker_steps_until, nullptr}, {"worker_ms_until_prepared", &S::worker_ms_until, nullptr},
-      {"worker_unprepared_hits", &S::worker_unprepared_hits, nullptr}, {"sync_events", &S::sync_events, nullptr},
-      {"worker_events", &S::worker_events, nullptr}, {"prepare_compare_steps", &S::prepare_window, nullptr},
-      {"ratio_overhead", &S::ratio_overhead, nullptr}, {"contact_events_per_quiet_step", &S::contacts_mean, nullptr},
-      {"update_ms_bookkeeping_only", &S::update_bookkeeping, nullptr}, {"update_ms_unbroken_impact_steps", &S::update_analysed, nullptr},
-      {"unbroken_impact_steps", &S::analysed_steps, nullptr}, {"surface_checks_ms", &S::surface_checks_ms, nullptr},
-      {"surface_hull_body_ms", &S::surface_hull_ms, nullptr}, {"max_piece_speed", &S::max_piece_speed, nullptr},
-      {"max_piece_speed_ratio", &S::max_speed_ratio, nullptr}, {"dissipated_energy", &S::dissipated, nullptr}};
+  static const std::vector<Field> f = {{"steps", nullptr, &S::steps},
+                                       {"event_steps", nullptr, &S::event_steps},
+                                       {"events", nullptr, &S::events},
+                                       {"events_depth1", nullptr, &S::events_depth1},
+                                       {"pieces_created", nullptr, &S::pieces},
+                                       {"debris_end", nullptr, &S::debris_end},
+                                       {"impacts_skipped_by_event_budget_steps", nullptr, &S::skipped},
+                                       {"unbroken_impacts", nullptr, &S::unbroken},
+                                       {"max_contact_events_per_step", nullptr, &S::max_contacts},
+                                       {"rigid_step_ms", &S::rigid, nullptr},
+                                       {"rigid_step_ms_all", &S::rigid_all, nullptr},
+                                       {"idle_step_ms", &S::idle, nullptr},
+                                       {"idle_update_ms", &S::idle_update, nullptr},
+                                       {"broken_step_ms", &S::broken, nullptr},
+                                       {"broken_engine_ms", &S::broken_engine, nullptr},
+                                       {"broken_update_ms", &S::broken_update, nullptr},
+                                       {"broken_step_ms_all", &S::broken_all, nullptr},
+                                       {"event_step_ms", &S::event_step, nullptr},
+                                       {"ratio", &S::ratio, nullptr},
+                                       {"ratio_system_only", &S::ratio_system, nullptr},
+                                       {"ratio_engine", &S::ratio_engine, nullptr},
+                                       {"ratio_idle", &S::ratio_idle, nullptr},
+                                       {"ratio_all_steps", &S::ratio_all, nullptr},
+                                       {"event_ms_median", &S::event_median, nullptr},
+                                       {"event_ms_max", &S::event_max, nullptr},
+                                       {"event_prepare_ms", &S::ph_prepare, nullptr},
+                                       {"event_load_ms", &S::ph_load, nullptr},
+                                       {"event_solve_ms", &S::ph_solve, nullptr},
+                                       {"event_points_ms", &S::ph_points, nullptr},
+                                       {"event_split_ms", &S::ph_split, nullptr},
+                                       {"event_pieces_ms", &S::ph_pieces, nullptr},
+                                       {"event_velocity_ms", &S::ph_velocity, nullptr},
+                                       {"event_world_ms", &S::ph_world, nullptr},
+                                       {"event_shapes_ms", &S::ph_shapes, nullptr},
+                                       {"event_wait_ms", &S::ph_wait, nullptr},
+                                       {"p99_step_ms", &S::p99_step, nullptr},
+                                       {"max_step_ms", &S::max_step, nullptr},
+                                       {"p99_step_ms_no_policy", &S::p99_step_off, nullptr},
+                                       {"max_step_ms_no_policy", &S::max_step_off, nullptr},
+                                       {"quiet_ratio_no_policy", &S::quiet_ratio_off, nullptr},
+                                       {"debris_end_no_policy", nullptr, &S::debris_end_off},
+                                       {"register_ms_per_body", &S::register_per_body, nullptr},
+                                       {"rigid_create_ms_per_body", &S::rigid_register_per_body, nullptr},
+                                       {"sync_add_body_ms_median", &S::sync_add_median, nullptr},
+                                       {"sync_add_body_ms_total", &S::sync_add_total, nullptr},
+                                       {"sync_step_ms_same_steps", &S::sync_step, nullptr},
+                                       {"worker_add_body_ms_median", &S::worker_add_median, nullptr},
+                                       {"worker_add_body_ms_total", &S::worker_add_total, nullptr},
+                                       {"worker_step_ms_while_preparing", &S::worker_step, nullptr},
+                                       {"worker_steps_until_prepared", &S::worker_steps_until, nullptr},
+                                       {"worker_ms_until_prepared", &S::worker_ms_until, nullptr},
+                                       {"worker_unprepared_hits", &S::worker_unprepared_hits, nullptr},
+                                       {"sync_events", &S::sync_events, nullptr},
+                                       {"worker_events", &S::worker_events, nullptr},
+                                       {"prepare_compare_steps", &S::prepare_window, nullptr},
+                                       {"ratio_overhead", &S::ratio_overhead, nullptr},
+                                       {"contact_events_per_quiet_step", &S::contacts_mean, nullptr},
+                                       {"update_ms_bookkeeping_only", &S::update_bookkeeping, nullptr},
+                                       {"update_ms_unbroken_impact_steps", &S::update_analysed, nullptr},
+                                       {"unbroken_impact_steps", &S::analysed_steps, nullptr},
+                                       {"surface_checks_ms", &S::surface_checks_ms, nullptr},
+                                       {"surface_hull_body_ms", &S::surface_hull_ms, nullptr},
+                                       {"max_piece_speed", &S::max_piece_speed, nullptr},
+                                       {"max_piece_speed_ratio", &S::max_speed_ratio, nullptr},
+                                       {"dissipated_energy", &S::dissipated, nullptr}};
   return f;
 }
 double value(const EngineSummary& s, const Field& f) { return f.d ? s.*(f.d) : s.*(f.i); }
@@ -453,8 +489,10 @@ EngineSummary median_of(const std::vector<EngineSummary>& runs) {
   for (const Field& f : fields()) {
     std::vector<double> v;
     for (const EngineSummary& s : runs) v.push_back(value(s, f));
-    if (f.d) m.*(f.d) = median(v);
-    else m.*(f.i) = static_cast<int>(std::lround(median(v)));
+    if (f.d)
+      m.*(f.d) = median(v);
+    else
+      m.*(f.i) = static_cast<int>(std::lround(median(v)));
   }
   return m;
 }
@@ -544,16 +582,18 @@ int main(int argc, char** argv) {
   const char* build = "Debug (asserts on)";
 #endif
   std::printf("bench_rain: %s, %u hardware threads, %s build\n", cpu_model().c_str(), std::thread::hardware_concurrency(), build);
-  std::printf("scene: %d x spot %.3g m of %s (%d tets, %.3g kg, %zu convex parts) from 2-8 m, 0.6 m apart; %d steps of %.4g s (%.3g s); "
-              "budgets %d pieces/event, %d debris, %d events/step, min breakable 0.1 m, depth 2; %d run(s), medians\n",
-              bodies, size, material_name.c_str(), mesh->num_tets(), rigid.mass.mass, static_cast<size_t>(rigid.shape.parts), steps, dt, steps * dt, max_pieces,
-              max_debris, max_events, repeat);
+  std::printf(
+      "scene: %d x spot %.3g m of %s (%d tets, %.3g kg, %zu convex parts) from 2-8 m, 0.6 m apart; %d steps of %.4g s (%.3g s); "
+      "budgets %d pieces/event, %d debris, %d events/step, min breakable 0.1 m, depth 2; %d run(s), medians\n",
+      bodies, size, material_name.c_str(), mesh->num_tets(), rigid.mass.mass, static_cast<size_t>(rigid.shape.parts), steps, dt, steps * dt,
+      max_pieces, max_debris, max_events, repeat);
   std::printf("preparation: %d bodies by their surface, mesher to %d tets; steps %s\n\n", static_cast<int>(prepare_drops.size()), tets,
               pace ? "paced to dt of wall time (a 60 Hz game's frames)" : "unpaced");
-  std::printf("fracture pipeline on %d worker thread(s) (FractureSystemSettings::worker_threads %d); pieces enter %d steps after "
-              "their impact; debris policy: dust under %.3g m removed, small debris under %.3g m, removed after %.3g s asleep\n\n",
-              base.worker_threads < 0 ? static_cast<int>(std::thread::hardware_concurrency()) : base.worker_threads, base.worker_threads,
-              base.insert_delay_steps, base.debris.dust_size, base.debris.small_size, base.debris.remove_after_sleep);
+  std::printf(
+      "fracture pipeline on %d worker thread(s) (FractureSystemSettings::worker_threads %d); pieces enter %d steps after "
+      "their impact; debris policy: dust under %.3g m removed, small debris under %.3g m, removed after %.3g s asleep\n\n",
+      base.worker_threads < 0 ? static_cast<int>(std::thread::hardware_concurrency()) : base.worker_threads, base.worker_threads,
+      base.insert_delay_steps, base.debris.dust_size, base.debris.small_size, base.debris.remove_after_sleep);
   std::fflush(stdout);
 
   std::ofstream out;
@@ -613,7 +653,8 @@ int main(int argc, char** argv) {
       }
       const PrepareRun sync = run_prepare(engine, false, base, prepare_drops, surface, tets, material.value(), steps, dt, pace);
       const PrepareRun work = run_prepare(engine, true, base, prepare_drops, surface, tets, material.value(), steps, dt, pace);
-      if (!sync.error.empty() || !work.error.empty()) return std::fprintf(stderr, "%s: %s%s\n", engine.c_str(), sync.error.c_str(), work.error.c_str()), 2;
+      if (!sync.error.empty() || !work.error.empty())
+        return std::fprintf(stderr, "%s: %s%s\n", engine.c_str(), sync.error.c_str(), work.error.c_str()), 2;
 
       EngineSummary s;
       const RainRun& b = broken_run;
@@ -720,10 +761,11 @@ int main(int argc, char** argv) {
       s.worker_events = work.events;
       runs.push_back(s);
       write_row(engine, std::to_string(run + 1), s);
-      std::printf("[%s] run %d: %d events (%d of pieces) in %d of %d steps, %d pieces, hash %016llx; quiet step %.3f ms (engine %.3f + update %.3f) "
-                  "vs rigid %.3f ms: ratio %.2f; event median %.2f ms, max %.2f ms\n",
-                  engine.c_str(), run + 1, s.events, s.events_depth1, s.event_steps, steps, s.pieces, static_cast<unsigned long long>(s.hash),
-                  s.broken, s.broken_engine, s.broken_update, s.rigid, s.ratio, s.event_median, s.event_max);
+      std::printf(
+          "[%s] run %d: %d events (%d of pieces) in %d of %d steps, %d pieces, hash %016llx; quiet step %.3f ms (engine %.3f + update %.3f) "
+          "vs rigid %.3f ms: ratio %.2f; event median %.2f ms, max %.2f ms\n",
+          engine.c_str(), run + 1, s.events, s.events_depth1, s.event_steps, steps, s.pieces, static_cast<unsigned long long>(s.hash), s.broken,
+          s.broken_engine, s.broken_update, s.rigid, s.ratio, s.event_median, s.event_max);
       std::fflush(stdout);
     }
   for (const std::string& engine : engines) {
@@ -735,9 +777,10 @@ int main(int argc, char** argv) {
     bool same = std::all_of(runs.begin(), runs.end(), [&](const EngineSummary& s) { return s.hash == runs.front().hash; });
     std::printf("\n== %s: %d bodies, %d steps, medians of %d run(s)%s ==\n", engine.c_str(), bodies, steps, repeat,
                 same ? " (every run broke the same way: same hash)" : " (runs differ: hashes differ)");
-    std::printf("  fracture: %d events (%d of pieces) in %d steps with an event; %d pieces created, %d debris live at the end;\n"
-                "            %d step(s) had impacts skipped by the events-per-step budget; %d impacts did not break\n",
-                m.events, m.events_depth1, m.event_steps, m.pieces, m.debris_end, m.skipped, m.unbroken);
+    std::printf(
+        "  fracture: %d events (%d of pieces) in %d steps with an event; %d pieces created, %d debris live at the end;\n"
+        "            %d step(s) had impacts skipped by the events-per-step budget; %d impacts did not break\n",
+        m.events, m.events_depth1, m.event_steps, m.pieces, m.debris_end, m.skipped, m.unbroken);
     for (const auto& [reason, n] : unbroken_reasons) std::printf("            not broken (run 1): %d x \"%s\"\n", n, reason.c_str());
     std::printf("  mean step over the %d steps without an event (ms):\n", m.steps - m.event_steps);
     std::printf("    rigid rain (no FractureSystem)          %8.3f\n", m.rigid);
@@ -748,38 +791,44 @@ int main(int argc, char** argv) {
     std::printf("      system only (rigid + update) / rigid  %8.2f  (without the debris' engine cost)\n", m.ratio_system);
     std::printf("      system overhead (engine + update) / engine, breakable rain  %.2f  (the debris in both)\n", m.ratio_overhead);
     std::printf("    contact events per step without an event: %.0f (max %d)\n", m.contacts_mean, m.max_contacts);
-    std::printf("    update() on those steps: %.3f ms with bookkeeping only; %.3f ms on the %d steps where an impact was analysed\n"
-                "      (load + solve, lazy preparation of a piece) and broke nothing\n",
-                m.update_bookkeeping, m.update_analysed, static_cast<int>(m.analysed_steps));
-    std::printf("    by second of simulated time (steps without an event; debris and moving bodies at the end of the second,\n"
-                "    moving: faster than 0.1 m/s or 1 rad/s; asleep: as the engine says):\n      %-8s %10s %10s %10s %7s %7s %14s %14s %8s\n",
-                "second", "rigid ms", "engine ms", "update ms", "ratio", "debris", "rigid moving", "broken moving", "asleep");
+    std::printf(
+        "    update() on those steps: %.3f ms with bookkeeping only; %.3f ms on the %d steps where an impact was analysed\n"
+        "      (load + solve, lazy preparation of a piece) and broke nothing\n",
+        m.update_bookkeeping, m.update_analysed, static_cast<int>(m.analysed_steps));
+    std::printf(
+        "    by second of simulated time (steps without an event; debris and moving bodies at the end of the second,\n"
+        "    moving: faster than 0.1 m/s or 1 rad/s; asleep: as the engine says):\n      %-8s %10s %10s %10s %7s %7s %14s %14s %8s\n",
+        "second", "rigid ms", "engine ms", "update ms", "ratio", "debris", "rigid moving", "broken moving", "asleep");
     for (size_t i = 0; i < m.sec_rigid.size(); ++i)
       std::printf("      %-8s %10.3f %10.3f %10.3f %7.2f %7.0f %14.0f %14.0f %8.0f\n", (std::to_string(i) + "-" + std::to_string(i + 1)).c_str(),
                   m.sec_rigid[i], m.sec_engine[i], m.sec_update[i], (m.sec_engine[i] + m.sec_update[i]) / m.sec_rigid[i], m.sec_debris[i],
                   m.sec_rigid_moving[i], m.sec_moving[i], m.sec_asleep[i]);
-    std::printf("    all steps, events included: %.3f ms vs rigid %.3f ms, ratio %.2f; steps with events: %.3f ms\n", m.broken_all,
-                m.rigid_all, m.ratio_all, m.event_step);
-    std::printf("  per event (ms): median %.2f, max %.2f (max over all runs %.2f); phase medians: prepare %.2f, load %.2f, solve %.2f, "
-                "points %.2f, split %.2f, pieces %.2f, velocity %.2f, shapes %.2f (workers); world %.2f, wait %.2f (simulation thread)\n",
-                m.event_median, m.event_max, max_of(all_event_ms), m.ph_prepare, m.ph_load, m.ph_solve, m.ph_points, m.ph_split, m.ph_pieces,
-                m.ph_velocity, m.ph_shapes, m.ph_world, m.ph_wait);
-    std::printf("  frame budget, engine + update() over all %d steps: p99 %.2f ms, max %.2f ms (targets 16.7, 33); without a debris\n"
-                "    policy: p99 %.2f ms, max %.2f ms, quiet steps %.2f x the rigid rain's, %d debris live at the end\n",
-                m.steps, m.p99_step, m.max_step, m.p99_step_off, m.max_step_off, m.quiet_ratio_off, m.debris_end_off);
+    std::printf("    all steps, events included: %.3f ms vs rigid %.3f ms, ratio %.2f; steps with events: %.3f ms\n", m.broken_all, m.rigid_all,
+                m.ratio_all, m.event_step);
+    std::printf(
+        "  per event (ms): median %.2f, max %.2f (max over all runs %.2f); phase medians: prepare %.2f, load %.2f, solve %.2f, "
+        "points %.2f, split %.2f, pieces %.2f, velocity %.2f, shapes %.2f (workers); world %.2f, wait %.2f (simulation thread)\n",
+        m.event_median, m.event_max, max_of(all_event_ms), m.ph_prepare, m.ph_load, m.ph_solve, m.ph_points, m.ph_split, m.ph_pieces, m.ph_velocity,
+        m.ph_shapes, m.ph_world, m.ph_wait);
+    std::printf(
+        "  frame budget, engine + update() over all %d steps: p99 %.2f ms, max %.2f ms (targets 16.7, 33); without a debris\n"
+        "    policy: p99 %.2f ms, max %.2f ms, quiet steps %.2f x the rigid rain's, %d debris live at the end\n",
+        m.steps, m.p99_step, m.max_step, m.p99_step_off, m.max_step_off, m.quiet_ratio_off, m.debris_end_off);
     std::printf("  registration by tet mesh (prepared at add_body): %.2f ms per body; a plain rigid body %.2f ms\n", m.register_per_body,
                 m.rigid_register_per_body);
     std::printf("  preparation of %d bodies by their surface (mesher + factorization):\n", static_cast<int>(prepare_drops.size()));
     std::printf("    synchronous: add_body stalls %.2f ms per body (median), %.1f ms for all; they broke %d time(s)\n", m.sync_add_median,
                 m.sync_add_total, static_cast<int>(m.sync_events));
-    std::printf("    worker:      add_body %.3f ms per body (median), %.2f ms for all; every body prepared after %d steps (%.0f ms);\n"
-                "                 mean step while preparing %.3f ms vs %.3f ms synchronous (the %d steps before the first landing);\n"
-                "                 %d impact(s) on a body not yet prepared (it stays whole); they broke %d time(s)\n",
-                m.worker_add_median, m.worker_add_total, static_cast<int>(m.worker_steps_until), m.worker_ms_until, m.worker_step, m.sync_step,
-                static_cast<int>(m.prepare_window), static_cast<int>(m.worker_unprepared_hits), static_cast<int>(m.worker_events));
-    std::printf("                 a worker add_body still runs, on the game thread: the surface checks %.2f ms and the engine's body from\n"
-                "                 the hull of the %d surface vertices %.2f ms\n",
-                m.surface_checks_ms, static_cast<int>(surface.num_vertices()), m.surface_hull_ms);
+    std::printf(
+        "    worker:      add_body %.3f ms per body (median), %.2f ms for all; every body prepared after %d steps (%.0f ms);\n"
+        "                 mean step while preparing %.3f ms vs %.3f ms synchronous (the %d steps before the first landing);\n"
+        "                 %d impact(s) on a body not yet prepared (it stays whole); they broke %d time(s)\n",
+        m.worker_add_median, m.worker_add_total, static_cast<int>(m.worker_steps_until), m.worker_ms_until, m.worker_step, m.sync_step,
+        static_cast<int>(m.prepare_window), static_cast<int>(m.worker_unprepared_hits), static_cast<int>(m.worker_events));
+    std::printf(
+        "                 a worker add_body still runs, on the game thread: the surface checks %.2f ms and the engine's body from\n"
+        "                 the hull of the %d surface vertices %.2f ms\n",
+        m.surface_checks_ms, static_cast<int>(surface.num_vertices()), m.surface_hull_ms);
     std::printf("\n");
     std::fflush(stdout);
   }

@@ -20,8 +20,8 @@ namespace fracture_fuzz {
   std::abort();
 }
 
-#define FRACTURE_FUZZ_CHECK(cond, ...) \
-  do {                                 \
+#define FRACTURE_FUZZ_CHECK(cond, ...)                        \
+  do {                                                        \
     if (!(cond)) ::fracture_fuzz::fail(#cond, ##__VA_ARGS__); \
   } while (0)
 
@@ -44,8 +44,8 @@ inline void check_tet_mesh(const fracture::TetMesh<double>& m) {
       FRACTURE_FUZZ_CHECK(n >= 0 && n < N);
       used[static_cast<size_t>(n)] = 1;
     }
-    const double v = fracture::tet_signed_volume<double>(m.nodes.row(m.tets(t, 0)), m.nodes.row(m.tets(t, 1)),
-                                                         m.nodes.row(m.tets(t, 2)), m.nodes.row(m.tets(t, 3)));
+    const double v = fracture::tet_signed_volume<double>(m.nodes.row(m.tets(t, 0)), m.nodes.row(m.tets(t, 1)), m.nodes.row(m.tets(t, 2)),
+                                                         m.nodes.row(m.tets(t, 3)));
     FRACTURE_FUZZ_CHECK(v > 0 && std::isfinite(v), "tet " + std::to_string(t));
   }
   for (int n = 0; n < N; ++n) FRACTURE_FUZZ_CHECK(used[static_cast<size_t>(n)], "node " + std::to_string(n));

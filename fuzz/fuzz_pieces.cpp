@@ -160,7 +160,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   settings.split.clamp = in.ConsumeBool() ? 0.1 : 0.25 * in.ConsumeProbability<double>();
   settings.min_volume = in.ConsumeBool() ? 0.0 : 0.3 * body_volume * in.ConsumeProbability<double>();
   settings.density = 2500;
-  const auto set = fracture::build_pieces(mesh, owner, [&](int o) { return points[static_cast<size_t>(o)]; }, settings);
+  const auto set = fracture::build_pieces(
+      mesh, owner, [&](int o) { return points[static_cast<size_t>(o)]; }, settings);
 
   FRACTURE_FUZZ_CHECK(!set.pieces.empty());
   FRACTURE_FUZZ_CHECK(std::isfinite(set.crack_area) && set.crack_area >= 0, std::to_string(set.crack_area));
@@ -184,7 +185,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FRACTURE_FUZZ_CHECK(std::abs(surface_volume - piece.volume) <= 1e-9 * body_volume, name + " surface volume");
     total += piece.volume;
   }
-  FRACTURE_FUZZ_CHECK(std::abs(total - body_volume) <= 1e-9 * body_volume,
-                      std::to_string(total) + " vs " + std::to_string(body_volume));
+  FRACTURE_FUZZ_CHECK(std::abs(total - body_volume) <= 1e-9 * body_volume, std::to_string(total) + " vs " + std::to_string(body_volume));
   return 0;
 }

@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   for (const auto* m : {&cube.value(), &tet.value()}) {
     const std::string name = n++ == 0 ? "cube" : "tet";
     const bool with_data = name == "cube";
-    if (!fracture::write_vtk((tmp / "m.vtk").string(), *m, with_data ? std::vector<fracture::VtkField>{damage, piece} : std::vector<fracture::VtkField>{},
+    if (!fracture::write_vtk((tmp / "m.vtk").string(), *m,
+                             with_data ? std::vector<fracture::VtkField>{damage, piece} : std::vector<fracture::VtkField>{},
                              with_data ? std::vector<fracture::VtkField>{u} : std::vector<fracture::VtkField>{}))
       return 1;
     put(out / "vtk" / (name + ".vtk"), slurp(tmp / "m.vtk"));

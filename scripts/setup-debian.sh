@@ -10,7 +10,7 @@ packages=(
   libtinyobjloader-dev libqhull-dev libnanoflann-dev libcli11-dev libstb-dev libtinygltf-dev zlib1g-dev
   libbullet-dev libode-dev catch2 voro++-dev
   python3-matplotlib
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 
 missing=()

@@ -97,6 +97,20 @@ if(TARGET fracture::openvdb)
   endif()
 endif()
 
+# The house style (.clang-format): every source is as clang-format 14 would write it. Fix with
+#   git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
+find_program(FRACTURE_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(FRACTURE_CLANG_FORMAT)
+  file(GLOB_RECURSE _formatted_sources CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/adapters/*.hpp
+    ${PROJECT_SOURCE_DIR}/adapters/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.hpp ${PROJECT_SOURCE_DIR}/examples/*.cpp
+    ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.hpp
+    ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.hpp)
+  add_test(NAME format:clang_format COMMAND ${FRACTURE_CLANG_FORMAT} --dry-run --Werror ${_formatted_sources})
+elseif(FRACTURE_REQUIRE_ALL_BACKENDS)
+  message(FATAL_ERROR "the format test needs clang-format (apt-get install clang-format)")
+endif()
+
 # Install test: install this build into a scratch prefix, then configure, build and run a
 # consumer that uses find_package(fracture CONFIG REQUIRED ...), so packaging cannot rot.
 string(REPLACE ";" "," _install_components "${FRACTURE_COMPONENTS}")  # one argument

@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   bool hertz = false, fracture = true;
   app.add_option("--mesh", mesh_path, "Closed OBJ surface");
   app.add_option("--targets", targets_arg, "Target tet counts, comma-separated, ascending; the last is the reference");
-  app.add_option("--backends", backends_arg, "Solver backends, comma-separated: cholmod, eigen-ldlt, pcg (the first is the reference and runs the fracture)");
+  app.add_option("--backends", backends_arg,
+                 "Solver backends, comma-separated: cholmod, eigen-ldlt, pcg (the first is the reference and runs the fracture)");
   app.add_option("--modes", modes_arg, "Solve modes: linear, corotational");
   app.add_option("--runs", runs, "Repetitions per measurement (medians reported)");
   app.add_option("--budget", budget_s, "Stop repeating a measurement (after the first run) once its runs took this many seconds");
@@ -128,7 +129,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "Fracture seeds per mesh (1..N); 0: no fracture");
   app.add_option("--cuts", cuts_arg, "Cut placements of the fracture series, comma-separated: midpoint, bisector");
   app.add_option("--Gc", toughness, "Fracture toughness (J/m^2); 0: the material's");
-  app.add_option("--strengths", strengths_arg, "Tensile strengths (Pa), comma-separated, one fracture series each; -1: the material's; 0: energy criterion only");
+  app.add_option("--strengths", strengths_arg,
+                 "Tensile strengths (Pa), comma-separated, one fracture series each; -1: the material's; 0: energy criterion only");
   app.add_option("--max-points", max_points, "Budget of fracture points per event");
   app.add_option("--prefix", prefix, "Output prefix: writes PREFIX.csv, PREFIX_pieces.csv, PREFIX_meshes.csv");
   CLI11_PARSE(app, argc, argv);
@@ -137,9 +139,12 @@ int main(int argc, char** argv) {
   for (const std::string& t : split(strengths_arg)) strengths.push_back(std::stod(t));
   std::vector<CutPlacement> cuts;
   for (const std::string& t : split(cuts_arg)) {
-    if (t == "midpoint") cuts.push_back(CutPlacement::Midpoint);
-    else if (t == "bisector") cuts.push_back(CutPlacement::Bisector);
-    else return std::fprintf(stderr, "unknown cut placement '%s' (known: midpoint, bisector)\n", t.c_str()), 2;
+    if (t == "midpoint")
+      cuts.push_back(CutPlacement::Midpoint);
+    else if (t == "bisector")
+      cuts.push_back(CutPlacement::Bisector);
+    else
+      return std::fprintf(stderr, "unknown cut placement '%s' (known: midpoint, bisector)\n", t.c_str()), 2;
   }
   if (seeds > 0 && (strengths.empty() || cuts.empty())) return std::fprintf(stderr, "--strengths and --cuts need a value each\n"), 2;
 
@@ -173,8 +178,10 @@ int main(int argc, char** argv) {
   std::vector<LoadCase> loads;
   {
     char name[64];
-    if (patch_radius > 0) std::snprintf(name, sizeof name, "patch %.3g m", patch_radius);
-    else std::snprintf(name, sizeof name, "hertz");
+    if (patch_radius > 0)
+      std::snprintf(name, sizeof name, "patch %.3g m", patch_radius);
+    else
+      std::snprintf(name, sizeof name, "hertz");
     loads.push_back({name, patch_radius});
     if (hertz && patch_radius > 0) loads.push_back({"hertz", 0.0});
   }
@@ -197,12 +204,14 @@ int main(int argc, char** argv) {
   std::ofstream csv(prefix + ".csv"), pieces_csv, meshes_csv(prefix + "_meshes.csv");
   if (!csv || !meshes_csv) return std::fprintf(stderr, "cannot write %s.csv\n", prefix.c_str()), 2;
   csv << "load,target_tets,tets,nodes,backend,mode,prepare_ms,prepare_runs,load_ms,solve_ms,energy_ms,impact_ms,solve_runs,iterations,"
-         "cg_iterations,residual,converged,energy_J,body_mb,prepare_min_ms,impact_min_ms,energy_within_0.25m_J,energy_within_0.5m_J,max_principal_stress_Pa\n";
+         "cg_iterations,residual,converged,energy_J,body_mb,prepare_min_ms,impact_min_ms,energy_within_0.25m_J,energy_within_0.5m_J,max_principal_"
+         "stress_Pa\n";
   meshes_csv << "target_tets,tets,nodes,surface_nodes,mesh_ms,volume_m3,mass_kg\n";
   if (fracture) {
     pieces_csv.open(prefix + "_pieces.csv");
-    pieces_csv << "load,strength_Pa,cut,target_tets,tets,seed,energy_J,kinetic_energy_removed_J,capped,Gc,fractured,pieces,points,points_budget_reached,"
-                  "crack_area_m2,fracture_energy_J,max_principal_stress_Pa,ms_points,ms_split,ms_pieces,ms_velocity,ms_fracture,reason\n";
+    pieces_csv
+        << "load,strength_Pa,cut,target_tets,tets,seed,energy_J,kinetic_energy_removed_J,capped,Gc,fractured,pieces,points,points_budget_reached,"
+           "crack_area_m2,fracture_energy_J,max_principal_stress_Pa,ms_points,ms_split,ms_pieces,ms_velocity,ms_fracture,reason\n";
   }
   std::vector<SolveRow> rows;
   const auto t_start = Clock::now();
@@ -236,8 +245,8 @@ int main(int argc, char** argv) {
         if (!body) return std::fprintf(stderr, "prepare (%s): %s\n", to_string(backend), body.error().message.c_str()), 1;
       }
       if (!mesh_row) {
-        meshes_csv << target << ',' << mesh->num_tets() << ',' << mesh->num_nodes() << ',' << body->boundary.nodes.size() << ',' << mesh_ms
-                   << ',' << body->mass.volume << ',' << body->mass.mass << '\n'
+        meshes_csv << target << ',' << mesh->num_tets() << ',' << mesh->num_nodes() << ',' << body->boundary.nodes.size() << ',' << mesh_ms << ','
+                   << body->mass.volume << ',' << body->mass.mass << '\n'
                    << std::flush;
         mesh_row = true;
       }
@@ -305,13 +314,16 @@ int main(int argc, char** argv) {
           csv.precision(12);
           csv << row.energy;
           csv.precision(6);
-          csv << ',' << row.body_mb << ',' << row.prepare_min_ms << ',' << row.impact_min_ms << ',' << row.energy_near << ',' << row.energy_mid << ',' << row.max_stress << '\n' << std::flush;
-          std::printf("  %-11s %6d tets %-10s %-12s prepare %9.1f ms (x%d) | impact %9.2f ms (load %.2f, solve %.2f, energy %.2f; x%d) | "
-                      "%d it, %d CG it, residual %.1e%s | E_S %.8e J | t_c %.3e s, patch %.3e m (%d nodes) | body %.1f MB | %.0f s\n",
-                      row.load.c_str(), row.tets, row.backend.c_str(), row.mode.c_str(), row.prepare_ms, row.prepare_runs, row.impact_ms,
-                      row.load_ms, row.solve_ms, row.energy_ms, row.solve_runs, row.iterations, row.cg_iterations, row.residual,
-                      row.converged ? "" : " NOT CONVERGED", row.energy, load->patches[0].contact_time, load->patches[0].patch_radius,
-                      load->patches[0].nodes, row.body_mb, ms_since(t_start) / 1000);
+          csv << ',' << row.body_mb << ',' << row.prepare_min_ms << ',' << row.impact_min_ms << ',' << row.energy_near << ',' << row.energy_mid << ','
+              << row.max_stress << '\n'
+              << std::flush;
+          std::printf(
+              "  %-11s %6d tets %-10s %-12s prepare %9.1f ms (x%d) | impact %9.2f ms (load %.2f, solve %.2f, energy %.2f; x%d) | "
+              "%d it, %d CG it, residual %.1e%s | E_S %.8e J | t_c %.3e s, patch %.3e m (%d nodes) | body %.1f MB | %.0f s\n",
+              row.load.c_str(), row.tets, row.backend.c_str(), row.mode.c_str(), row.prepare_ms, row.prepare_runs, row.impact_ms, row.load_ms,
+              row.solve_ms, row.energy_ms, row.solve_runs, row.iterations, row.cg_iterations, row.residual, row.converged ? "" : " NOT CONVERGED",
+              row.energy, load->patches[0].contact_time, load->patches[0].patch_radius, load->patches[0].nodes, row.body_mb,
+              ms_since(t_start) / 1000);
           std::fflush(stdout);
 
           // The fracture of this impact on this mesh, with several seeds: first backend, linear mode.
@@ -356,19 +368,20 @@ int main(int argc, char** argv) {
               counts.push_back(n);
               std::string reason = fr.reason;
               std::replace(reason.begin(), reason.end(), '"', '\'');
-              pieces_csv << '"' << lc.name << "\"," << sigma << ',' << cut_name << ',' << target << ',' << row.tets << ',' << seed << ','
-                         << e_total << ',' << broken->kinetic_energy_removed << ',' << (capped ? 1 : 0) << ','
-                         << (toughness > 0 ? toughness : material->toughness) << ',' << (fr.fractured ? 1 : 0) << ',' << n << ',' << fr.points
-                         << ',' << (fr.points_budget_reached ? 1 : 0) << ',' << fr.crack_area << ',' << fr.fracture_energy << ','
-                         << fr.max_principal_stress << ',' << fr.ms_points << ',' << fr.ms_split << ',' << fr.ms_pieces << ',' << fr.ms_velocity
-                         << ',' << ms << ",\"" << reason << "\"\n"
+              pieces_csv << '"' << lc.name << "\"," << sigma << ',' << cut_name << ',' << target << ',' << row.tets << ',' << seed << ',' << e_total
+                         << ',' << broken->kinetic_energy_removed << ',' << (capped ? 1 : 0) << ','
+                         << (toughness > 0 ? toughness : material->toughness) << ',' << (fr.fractured ? 1 : 0) << ',' << n << ',' << fr.points << ','
+                         << (fr.points_budget_reached ? 1 : 0) << ',' << fr.crack_area << ',' << fr.fracture_energy << ',' << fr.max_principal_stress
+                         << ',' << fr.ms_points << ',' << fr.ms_split << ',' << fr.ms_pieces << ',' << fr.ms_velocity << ',' << ms << ",\"" << reason
+                         << "\"\n"
                          << std::flush;
             }
             std::sort(counts.begin(), counts.end());
-            std::printf("  %-11s %6d tets fracture over %d seeds, strength %.3g MPa, %s cuts: pieces median %.1f, min %.0f, max %.0f "
-                        "(E_S %.4g J%s)\n",
-                        lc.name.c_str(), row.tets, seeds, sigma / 1e6, cut_name, median(counts), counts.front(), counts.back(), e_total,
-                        capped ? ", capped" : "");
+            std::printf(
+                "  %-11s %6d tets fracture over %d seeds, strength %.3g MPa, %s cuts: pieces median %.1f, min %.0f, max %.0f "
+                "(E_S %.4g J%s)\n",
+                lc.name.c_str(), row.tets, seeds, sigma / 1e6, cut_name, median(counts), counts.front(), counts.back(), e_total,
+                capped ? ", capped" : "");
             std::fflush(stdout);
           }
         }

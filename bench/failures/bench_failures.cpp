@@ -33,10 +33,10 @@
 
 namespace {
 
-using fracture::Contact;
-using fracture::ImpactInput;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+using fracture::Contact;
+using fracture::ImpactInput;
 constexpr double kPi = 3.14159265358979323846;
 
 template <class T>
@@ -178,59 +178,63 @@ void dt_sweep(const std::string& path, bool quick) {
   const std::vector<double> hz = quick ? std::vector<double>{60, 240} : std::vector<double>{30, 60, 120, 240, 480, 960};
   const int seeds = quick ? 1 : 3;
   for (const double strength : {0.0, fracture::materials::glass().tensile_strength})
-  for (const std::string& engine : drop::available_engines())
-    for (const double f : hz)
-      for (int seed = 1; seed <= seeds; ++seed) {
-        const double dt = 1 / f;
-        auto scene = drop::make_scene(engine, 0.5, 0.0);
-        fracture::FractureSystemSettings settings;
-        settings.max_depth = 1;
-        fracture::FractureSystem system(scene->world(), settings);
-        fracture::BreakableDesc d;
-        d.mesh = spot_z_up();
-        d.material = fracture::materials::glass();
-        d.position = Vector3d(0, 0, 0.05 - spot_z_up().nodes.col(2).minCoeff());
-        d.linear_velocity = Vector3d(0, 0, -speed);
-        d.fracture.max_points = 32;
-        d.fracture.seed = static_cast<std::uint64_t>(seed);
-        d.fracture.tensile_strength = strength;  // 0: the energy decides (every impact is evaluated the same way at every dt)
-        auto id = system.add_body(d);
-        if (!id) continue;
-        Outcome lib;
-        bool found = false;
-        double impulse_total = 0;  // everything the body received until the first event, in case it does not break
-        for (int k = 0; k < static_cast<int>(0.3 / dt) && !found; ++k) {
-          scene->step(dt);
-          for (const auto& e : scene->world().contact_events())
-            if (e.a == id.value()) impulse_total += e.impulse.z();
-            else if (e.b == id.value()) impulse_total -= e.impulse.z();
-          const fracture::StepReport& r = system.update();
-          for (const auto& e : r.events) {
-            found = true;
-            lib.contact_time = e.contact_time;
-            lib.impulse = e.impulse.norm();
-            lib.energy_uncapped = e.strain_energy_uncapped;
-            lib.energy = e.strain_energy;
-            lib.pieces = static_cast<int>(e.pieces.size());
-          }
-          for (const auto& u : r.unbroken)
-            if (u.body == id.value() && !found) {
+    for (const std::string& engine : drop::available_engines())
+      for (const double f : hz)
+        for (int seed = 1; seed <= seeds; ++seed) {
+          const double dt = 1 / f;
+          auto scene = drop::make_scene(engine, 0.5, 0.0);
+          fracture::FractureSystemSettings settings;
+          settings.max_depth = 1;
+          fracture::FractureSystem system(scene->world(), settings);
+          fracture::BreakableDesc d;
+          d.mesh = spot_z_up();
+          d.material = fracture::materials::glass();
+          d.position = Vector3d(0, 0, 0.05 - spot_z_up().nodes.col(2).minCoeff());
+          d.linear_velocity = Vector3d(0, 0, -speed);
+          d.fracture.max_points = 32;
+          d.fracture.seed = static_cast<std::uint64_t>(seed);
+          d.fracture.tensile_strength = strength;  // 0: the energy decides (every impact is evaluated the same way at every dt)
+          auto id = system.add_body(d);
+          if (!id) continue;
+          Outcome lib;
+          bool found = false;
+          double impulse_total = 0;  // everything the body received until the first event, in case it does not break
+          for (int k = 0; k < static_cast<int>(0.3 / dt) && !found; ++k) {
+            scene->step(dt);
+            for (const auto& e : scene->world().contact_events())
+              if (e.a == id.value())
+                impulse_total += e.impulse.z();
+              else if (e.b == id.value())
+                impulse_total -= e.impulse.z();
+            const fracture::StepReport& r = system.update();
+            for (const auto& e : r.events) {
               found = true;
-              lib.impulse = u.speed_change * body.mass.mass;
-              lib.energy = u.strain_energy;
+              lib.contact_time = e.contact_time;
+              lib.impulse = e.impulse.norm();
+              lib.energy_uncapped = e.strain_energy_uncapped;
+              lib.energy = e.strain_energy;
+              lib.pieces = static_cast<int>(e.pieces.size());
             }
+            for (const auto& u : r.unbroken)
+              if (u.body == id.value() && !found) {
+                found = true;
+                lib.impulse = u.speed_change * body.mass.mass;
+                lib.energy = u.strain_energy;
+              }
+          }
+          const double J = lib.impulse > 0 ? lib.impulse : std::abs(impulse_total);
+          const Outcome naive = naive_landing(body, speed, J, dt, static_cast<std::uint64_t>(seed), strength);
+          for (const auto& [name, o] : {std::make_pair("hertz", lib), std::make_pair("impulse_over_dt", naive)})
+            csv << engine << ',' << strength << ',' << dt << ',' << f << ',' << seed << ',' << name << ',' << o.contact_time << ',' << o.impulse
+                << ',' << o.energy_uncapped << ',' << o.energy << ',' << o.pieces << '\n';
+          std::printf(
+              "%s strength %.0f MPa %4.0f Hz seed %d: Hertz t_c %.3e s, E_S %.4e J (capped %.4e), %d pieces | J/dt: J %.3f N s, E_S %.4e J (capped "
+              "%.4e), %d "
+              "pieces\n",
+              engine.c_str(), strength / 1e6, f, seed, lib.contact_time, lib.energy_uncapped, lib.energy, lib.pieces, J, naive.energy_uncapped,
+              naive.energy, naive.pieces);
+          std::fflush(stdout);
         }
-        const double J = lib.impulse > 0 ? lib.impulse : std::abs(impulse_total);
-        const Outcome naive = naive_landing(body, speed, J, dt, static_cast<std::uint64_t>(seed), strength);
-        for (const auto& [name, o] : {std::make_pair("hertz", lib), std::make_pair("impulse_over_dt", naive)})
-          csv << engine << ',' << strength << ',' << dt << ',' << f << ',' << seed << ',' << name << ',' << o.contact_time << ',' << o.impulse << ','
-              << o.energy_uncapped << ',' << o.energy << ',' << o.pieces << '\n';
-        std::printf("%s strength %.0f MPa %4.0f Hz seed %d: Hertz t_c %.3e s, E_S %.4e J (capped %.4e), %d pieces | J/dt: J %.3f N s, E_S %.4e J (capped %.4e), %d "
-                    "pieces\n",
-                    engine.c_str(), strength / 1e6, f, seed, lib.contact_time, lib.energy_uncapped, lib.energy, lib.pieces, J, naive.energy_uncapped,
-                    naive.energy, naive.pieces);
-        std::fflush(stdout);
-      }
 }
 
 }  // namespace

@@ -246,19 +246,20 @@ int main(int argc, char** argv) {
     rss += "]";
     char h[32];
     std::snprintf(h, sizeof h, "%016llx", static_cast<unsigned long long>(hash));
-    std::printf("{\"engine\": \"%s\", \"drops\": %d, \"lanes\": %d, \"jobs\": %d, \"worker\": %s, \"tets\": %d, \"height\": %g, \"seconds\": %g, "
-                "\"depth\": %d, \"broken_drops\": %d, \"events\": %d, \"deep_events\": %d, \"max_depth_seen\": %d, \"pieces\": %d, \"steps\": %lld, "
-                "\"nan_states\": %d, \"errors\": %d, \"first_error\": \"%s\", \"rss_mb_checkpoints\": %s, \"peak_rss_mb\": %.1f, \"wall_s\": %.1f, "
-                "\"hash\": \"%s\"}\n",
-                engine.c_str(), total.drops, o.lanes, o.jobs, o.worker ? "true" : "false", mesh->num_tets(), o.height, o.seconds, o.depth,
-                total.broken_drops, total.events, total.deep_events, total.max_depth_seen, total.pieces, total.steps, total.nan_states,
-                total.errors, total.first_error.c_str(), rss.c_str(), status_kb("VmHWM") / 1024.0, seconds, h);
+    std::printf(
+        "{\"engine\": \"%s\", \"drops\": %d, \"lanes\": %d, \"jobs\": %d, \"worker\": %s, \"tets\": %d, \"height\": %g, \"seconds\": %g, "
+        "\"depth\": %d, \"broken_drops\": %d, \"events\": %d, \"deep_events\": %d, \"max_depth_seen\": %d, \"pieces\": %d, \"steps\": %lld, "
+        "\"nan_states\": %d, \"errors\": %d, \"first_error\": \"%s\", \"rss_mb_checkpoints\": %s, \"peak_rss_mb\": %.1f, \"wall_s\": %.1f, "
+        "\"hash\": \"%s\"}\n",
+        engine.c_str(), total.drops, o.lanes, o.jobs, o.worker ? "true" : "false", mesh->num_tets(), o.height, o.seconds, o.depth, total.broken_drops,
+        total.events, total.deep_events, total.max_depth_seen, total.pieces, total.steps, total.nan_states, total.errors, total.first_error.c_str(),
+        rss.c_str(), status_kb("VmHWM") / 1024.0, seconds, h);
     std::fflush(stdout);
     if (!o.csv.empty()) {
       std::ofstream csv(o.csv, std::ios::app);
       csv << engine << ',' << total.drops << ',' << o.lanes << ',' << o.jobs << ',' << (o.worker ? 1 : 0) << ',' << total.broken_drops << ','
-          << total.events << ',' << total.deep_events << ',' << total.nan_states << ',' << total.errors << ',' << status_kb("VmHWM") / 1024.0
-          << ',' << seconds << ',' << h << '\n';
+          << total.events << ',' << total.deep_events << ',' << total.nan_states << ',' << total.errors << ',' << status_kb("VmHWM") / 1024.0 << ','
+          << seconds << ',' << h << '\n';
     }
     if (total.nan_states != 0 || total.errors != 0) status = 1;
   }

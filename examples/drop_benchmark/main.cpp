@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--tets", c.tets, "Target number of tets of the body");
   app.add_option("--max-pieces", c.max_pieces, "Budget of fracture points (pieces) per event");
   std::string speeds = "local";
-  app.add_option("--piece-speeds", speeds, "How pieces share E_S - E_F: local (each the energy released in it, the default) or global (one tau, SPEC §7)")
+  app.add_option("--piece-speeds", speeds,
+                 "How pieces share E_S - E_F: local (each the energy released in it, the default) or global (one tau, SPEC §7)")
       ->check(CLI::IsMember({"local", "global"}));
   std::string crack_energy = "above-strength";
   app.add_option("--crack-energy", crack_energy,
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"above-strength", "total"}));
   std::string share = "stiffness";
   app.add_option("--contact-share", share,
-                 "How simultaneous contacts share the impact's force: stiffness (by the body's own stiffness, the default) or engine (as the engine split the impulse)")
+                 "How simultaneous contacts share the impact's force: stiffness (by the body's own stiffness, the default) or engine (as the engine "
+                 "split the impulse)")
       ->check(CLI::IsMember({"stiffness", "engine"}));
   app.add_option("--threads", c.threads, "Worker threads of the fracture pipeline (-1: one per hardware thread; 0: none, synchronous)");
   bool no_pace = false;
@@ -112,12 +114,12 @@ int main(int argc, char** argv) {
     if (delay != -1) s.insert_delay_steps = delay;
     if (max_inserts != -1) s.max_inserts_per_step = max_inserts;
   };
-  if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness")
-    return fail("--sweep must be height or toughness");
+  if (!sweep.parameter.empty() && sweep.parameter != "height" && sweep.parameter != "toughness") return fail("--sweep must be height or toughness");
   if (!sweep.parameter.empty() && (!(sweep.steps >= 1 && sweep.steps <= 1000) || !std::isfinite(sweep.from) || !std::isfinite(sweep.to)))
     return fail("--sweep needs --from, --to and --steps in [1, 1000]");
   if (sweep.parameter == "toughness" && !(sweep.from > 0 && sweep.to > 0)) return fail("--sweep toughness needs --from and --to > 0 J/m^2");
-  if (sweep.parameter == "height" && !(sweep.from >= 0 && sweep.to >= 0 && sweep.to < 1e4)) return fail("--sweep height needs --from and --to in [0, 1e4) m");
+  if (sweep.parameter == "height" && !(sweep.from >= 0 && sweep.to >= 0 && sweep.to < 1e4))
+    return fail("--sweep height needs --from and --to in [0, 1e4) m");
   if (sweep.repeat < 1 || sweep.repeat > 10000) return fail("--repeat must be in [1, 10000]");
   if (sweep.jobs < 1 || sweep.jobs > 256) return fail("--jobs must be in [1, 256]");
   if (!render_dir.empty() && (!sweep.parameter.empty() || sweep.repeat > 1 || c.engine == "both" || !csv.empty()))
@@ -174,23 +176,24 @@ int main(int argc, char** argv) {
   std::printf("drop: %s, %.3g m of %s (Gc %.3g J/m^2), %d tets, from %.3g m, %s at dt %.4g s, seed %llu\n", c.mesh_name.c_str(), c.size,
               c.material_name.c_str(), Gc, r.tets, c.height, c.engine.c_str(), c.dt, static_cast<unsigned long long>(c.seed));
   if (r.fractured)
-    std::printf("  broke into %d pieces in %d event(s); first impact: speed change %.3g m/s, strain energy %.4g J, crack energy %.4g J\n"
-                "  fracture %.2f ms: on the workers load %.2f, solve %.2f, points %.2f, split %.2f, pieces %.2f, velocity %.2f, shapes %.2f; "
-                "on the simulation thread %.2f (%.1f us per body, %d bodies); preparation %.1f ms\n"
-                "  steps (engine + update): mean engine %.3f ms, p99 %.2f ms, max %.2f ms; longest update() %.2f ms; pieces entered %d "
-                "steps after their impact\n"
-                "  mass error %.2e, momentum error %.2e, swap energy excess %.1e, max energy ratio %.4f; %d convex parts\n"
-                "  fastest piece %.2f m/s (%.2f times the impact's speed change); dissipated %.3g J of E_S - E_F\n",
-                r.pieces, r.events, r.impact_speed_change, r.strain_energy, r.fracture_energy, r.fracture_ms, r.ms_load, r.ms_solve,
-                r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_shapes, r.ms_world, r.world_us_per_piece, r.bodies_created,
-                r.prepare_ms, r.step_ms, r.p99_step_ms, r.max_step_ms, r.max_update_ms, r.insert_latency_steps, r.mass_rel_error,
-                r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio, r.collision_parts, r.max_piece_speed,
-                r.max_piece_speed / std::max(r.impact_speed_change, 1e-30), r.dissipated_energy);
+    std::printf(
+        "  broke into %d pieces in %d event(s); first impact: speed change %.3g m/s, strain energy %.4g J, crack energy %.4g J\n"
+        "  fracture %.2f ms: on the workers load %.2f, solve %.2f, points %.2f, split %.2f, pieces %.2f, velocity %.2f, shapes %.2f; "
+        "on the simulation thread %.2f (%.1f us per body, %d bodies); preparation %.1f ms\n"
+        "  steps (engine + update): mean engine %.3f ms, p99 %.2f ms, max %.2f ms; longest update() %.2f ms; pieces entered %d "
+        "steps after their impact\n"
+        "  mass error %.2e, momentum error %.2e, swap energy excess %.1e, max energy ratio %.4f; %d convex parts\n"
+        "  fastest piece %.2f m/s (%.2f times the impact's speed change); dissipated %.3g J of E_S - E_F\n",
+        r.pieces, r.events, r.impact_speed_change, r.strain_energy, r.fracture_energy, r.fracture_ms, r.ms_load, r.ms_solve, r.ms_points, r.ms_split,
+        r.ms_pieces, r.ms_velocity, r.ms_shapes, r.ms_world, r.world_us_per_piece, r.bodies_created, r.prepare_ms, r.step_ms, r.p99_step_ms,
+        r.max_step_ms, r.max_update_ms, r.insert_latency_steps, r.mass_rel_error, r.momentum_rel_error, r.max_swap_energy_excess, r.max_energy_ratio,
+        r.collision_parts, r.max_piece_speed, r.max_piece_speed / std::max(r.impact_speed_change, 1e-30), r.dissipated_energy);
   for (size_t i = 0; i < r.event_ms.size(); ++i) {
     const fracture::FractureTimings& t = r.event_ms[i];
-    std::printf("  event %zu: %d pieces; workers %.1f ms (solve %.1f, split %.1f, pieces %.1f, shapes %.1f); simulation thread: swap %.2f ms, "
-                "waited %.1f ms\n", i + 1, r.event_pieces[i], t.pipeline, t.load + t.solve, t.points + t.split, t.pieces + t.velocity, t.shapes,
-                t.world, t.wait);
+    std::printf(
+        "  event %zu: %d pieces; workers %.1f ms (solve %.1f, split %.1f, pieces %.1f, shapes %.1f); simulation thread: swap %.2f ms, "
+        "waited %.1f ms\n",
+        i + 1, r.event_pieces[i], t.pipeline, t.load + t.solve, t.points + t.split, t.pieces + t.velocity, t.shapes, t.world, t.wait);
   }
   if (!r.fractured)
     std::printf("  did not break%s%s (preparation %.1f ms, mean step %.3f ms)\n", r.unbroken ? ": " : "", r.first_unbroken_reason.c_str(),
@@ -203,7 +206,8 @@ int main(int argc, char** argv) {
     std::string names;
     for (const std::string& f : written.frames) names += (names.empty() ? "" : ", ") + f;
     std::printf("  pictures in %s: %s (%.0f ms per %dx%d frame, %.0f ms CPU)%s%s\n", render_dir.c_str(), names.c_str(), written.render_ms,
-                render_size[0], render_size[1], written.render_cpu_ms, render::DropRecorder::gltf_available() ? ", and each as .glb" : "", written.note.empty() ? "" : ("; " + written.note).c_str());
+                render_size[0], render_size[1], written.render_cpu_ms, render::DropRecorder::gltf_available() ? ", and each as .glb" : "",
+                written.note.empty() ? "" : ("; " + written.note).c_str());
   }
 #endif
 

@@ -62,9 +62,19 @@ Vec3f hsv(float h, float s, float v) {
 }
 
 // 12 points of a Poisson disk in the unit disk, and the centre.
-constexpr float kDisk[13][2] = {{0, 0},          {-0.613f, 0.617f}, {0.170f, -0.040f}, {-0.299f, 0.791f}, {0.645f, 0.493f},
-                                {-0.651f, 0.717f}, {0.421f, 0.027f}, {-0.817f, -0.271f}, {-0.705f, -0.668f}, {0.977f, -0.108f},
-                                {0.063f, -0.616f}, {0.142f, 0.904f}, {-0.271f, -0.345f}};
+constexpr float kDisk[13][2] = {{0, 0},
+                                {-0.613f, 0.617f},
+                                {0.170f, -0.040f},
+                                {-0.299f, 0.791f},
+                                {0.645f, 0.493f},
+                                {-0.651f, 0.717f},
+                                {0.421f, 0.027f},
+                                {-0.817f, -0.271f},
+                                {-0.705f, -0.668f},
+                                {0.977f, -0.108f},
+                                {0.063f, -0.616f},
+                                {0.142f, 0.904f},
+                                {-0.271f, -0.345f}};
 
 }  // namespace
 
@@ -101,7 +111,8 @@ std::shared_ptr<const Mesh> make_mesh(const fracture::TriMesh<double>& surface) 
   double volume = 0;
   for (const Eigen::Vector3i& t : m->faces)
     volume += m->positions[static_cast<size_t>(t[0])].cast<double>().dot(
-                  m->positions[static_cast<size_t>(t[1])].cast<double>().cross(m->positions[static_cast<size_t>(t[2])].cast<double>())) / 6;
+                  m->positions[static_cast<size_t>(t[1])].cast<double>().cross(m->positions[static_cast<size_t>(t[2])].cast<double>())) /
+              6;
   m->volume = static_cast<float>(std::max(0.0, volume));
   return m;
 }
@@ -358,7 +369,7 @@ Image render(const std::vector<Instance>& scene, const Camera& camera, const Set
           c_out += key_color * (0.06f * std::pow(std::max(0.0f, N.dot(Hk)), 16.0f) * sh);
         } else {
           c_out += key_color * (0.45f * std::pow(std::max(0.0f, N.dot(Hk)), 90.0f) * sh);  // glaze
-          c_out += (sky * 0.9f) * (0.25f * std::pow(1.0f - nv, 4.0f));                        // rim
+          c_out += (sky * 0.9f) * (0.25f * std::pow(1.0f - nv, 4.0f));                     // rim
         }
         return c_out;
       } else if (dir.z() < 0) {
@@ -376,8 +387,8 @@ Image render(const std::vector<Instance>& scene, const Camera& camera, const Set
         }
         const float sh = lit(P, 0.5f * texel);
         Vec3f c_floor = albedo.cwiseProduct(sky * 1.25f + key_color * (key * L.z() * sh) + Vec3f::Constant(fill * F.z()));
-        const float fade = smoothstep(static_cast<float>(settings.floor_fade_start), static_cast<float>(settings.floor_fade_end),
-                                      (P.head<2>() - target_xy).norm());
+        const float fade =
+            smoothstep(static_cast<float>(settings.floor_fade_start), static_cast<float>(settings.floor_fade_end), (P.head<2>() - target_xy).norm());
         return c_floor + (background - c_floor) * fade;
       }
       return background;

@@ -19,10 +19,10 @@ namespace render {
 /// A triangle surface ready to draw: positions in its own frame, outer faces (smooth normals
 /// from the outer faces around each vertex) and crack faces (flat).
 struct Mesh {
-  std::vector<Eigen::Vector3f> positions;       ///< (m)
-  std::vector<Eigen::Vector3f> outer_normals;   ///< per vertex, from the outer faces only
+  std::vector<Eigen::Vector3f> positions;      ///< (m)
+  std::vector<Eigen::Vector3f> outer_normals;  ///< per vertex, from the outer faces only
   std::vector<Eigen::Vector3i> faces;
-  std::vector<unsigned char> crack;             ///< per face: 1 for a crack (interior) face
+  std::vector<unsigned char> crack;                  ///< per face: 1 for a crack (interior) face
   Eigen::Vector3f center = Eigen::Vector3f::Zero();  ///< of the vertices (m)
   float radius = 0;                                  ///< bounding sphere about `center` (m)
   float volume = 0;                                  ///< enclosed (m^3; 0 for an open surface)
@@ -47,14 +47,14 @@ struct Camera {
 };
 
 struct Settings {
-  int width = 1280, height = 720;  ///< of the image written (pixels)
-  int supersample = 2;             ///< rendered at this multiple, then box-filtered
+  int width = 1280, height = 720;                      ///< of the image written (pixels)
+  int supersample = 2;                                 ///< rendered at this multiple, then box-filtered
   Eigen::Vector3d light_direction{-0.45, -0.35, 1.0};  ///< towards the key light (normalized inside)
-  int shadow_map = 1536;           ///< texels per side
-  double shadow_softness = 0.012;  ///< radius of the shadow filter (m)
-  bool outlines = true;            ///< dark lines where one piece ends
-  double floor_fade_start = 2.5, floor_fade_end = 6;  ///< distance from the camera target (m) where the floor fades out
-  double grid = 0.25;              ///< floor grid spacing (m); 0: none
+  int shadow_map = 1536;                               ///< texels per side
+  double shadow_softness = 0.012;                      ///< radius of the shadow filter (m)
+  bool outlines = true;                                ///< dark lines where one piece ends
+  double floor_fade_start = 2.5, floor_fade_end = 6;   ///< distance from the camera target (m) where the floor fades out
+  double grid = 0.25;                                  ///< floor grid spacing (m); 0: none
 };
 
 /// An 8-bit RGB image.

@@ -125,8 +125,8 @@ void DropRecorder::observe(const drop::DropStep& step) {
         for (size_t j = 0; j < r.pieces.size(); ++j) {
           Instance i;
           i.mesh = make_mesh(r.pieces[j].surface);
-          i.world_from_mesh = Eigen::Translation3d(step.world_from_rest.linear() * (settings_.explode * (r.mass[j].center - center))) *
-                              step.world_from_rest;
+          i.world_from_mesh =
+              Eigen::Translation3d(step.world_from_rest.linear() * (settings_.explode * (r.mass[j].center - center))) * step.world_from_rest;
           i.outer_color = piece_color(base + static_cast<int>(j));
           exploded_.scene.push_back(std::move(i));
         }

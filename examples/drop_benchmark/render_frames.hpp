@@ -20,12 +20,12 @@
 namespace render {
 
 struct FrameSettings {
-  std::vector<double> after = {0.05, 0.2, 0.5};  ///< times after the first fracture (s)
-  double explode = 0.5;                           ///< exploded view: a piece moves by this times its centre's distance from the body's
-  Settings image;                                 ///< size, lights, ...
-  double azimuth_deg = 145, elevation_deg = 28;   ///< the camera (azimuth 0: from -y; 145: spot's face, from its right)
+  std::vector<double> after = {0.05, 0.2, 0.5};             ///< times after the first fracture (s)
+  double explode = 0.5;                                     ///< exploded view: a piece moves by this times its centre's distance from the body's
+  Settings image;                                           ///< size, lights, ...
+  double azimuth_deg = 145, elevation_deg = 28;             ///< the camera (azimuth 0: from -y; 145: spot's face, from its right)
   double light_azimuth_deg = 55, light_elevation_deg = 58;  ///< the key light, azimuth from the camera's
-  bool gltf = true;                               ///< also write .glb files (when built with tinygltf)
+  bool gltf = true;                                         ///< also write .glb files (when built with tinygltf)
 };
 
 struct WrittenFrames {
@@ -66,11 +66,11 @@ class DropRecorder {
   std::vector<Instance> previous_;  // the scene after the previous step
   std::vector<Frame> frames_;       // before and after frames, in order
   Frame exploded_;
-  double fracture_time_ = -1;       // of the first fracture (s)
+  double fracture_time_ = -1;  // of the first fracture (s)
   size_t next_after_ = 0;
   double last_time_ = 0;
-  int pieces_seen_ = 0;             // for the piece colours
-  double body_size_ = 0.5;          // largest extent of the dropped body (m)
+  int pieces_seen_ = 0;     // for the piece colours
+  double body_size_ = 0.5;  // largest extent of the dropped body (m)
 };
 
 }  // namespace render

@@ -68,12 +68,14 @@ bool write_csv(const std::string& path, const std::vector<DropRun>& runs) {
     const DropConfig& c = run.config;
     const DropResult& r = run.result;
     const double Gc = c.toughness > 0 ? c.toughness : c.material.toughness;
-    std::fprintf(f, "%s,\"%s\",%d,%s,%.6g,%.6g,%.6g,%llu,%d,%d,%d,%.6g,%.6g,%.6g,%.3e,%.3e,%.6g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.4g,%.4g,%.4g,%d,\"%s\"\n",
-                 c.engine.c_str(), c.mesh_name.c_str(), r.tets, c.material_name.c_str(), Gc, c.height, c.dt,
-                 static_cast<unsigned long long>(c.seed), r.fractured ? 1 : 0, r.events, r.pieces, r.strain_energy, r.fracture_energy,
-                 r.fracture_ms, r.mass_rel_error, r.momentum_rel_error, r.max_energy_ratio, r.hash.c_str(), r.ms_load, r.ms_solve,
-                 r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_world, r.ms_shapes, r.prepare_ms, r.step_ms, r.collision_parts,
-                 r.impact_speed_change, r.max_piece_speed, r.dissipated_energy, run.point, r.error.c_str());
+    std::fprintf(f,
+                 "%s,\"%s\",%d,%s,%.6g,%.6g,%.6g,%llu,%d,%d,%d,%.6g,%.6g,%.6g,%.3e,%.3e,%.6g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%d,"
+                 "%.4g,%.4g,%.4g,%d,\"%s\"\n",
+                 c.engine.c_str(), c.mesh_name.c_str(), r.tets, c.material_name.c_str(), Gc, c.height, c.dt, static_cast<unsigned long long>(c.seed),
+                 r.fractured ? 1 : 0, r.events, r.pieces, r.strain_energy, r.fracture_energy, r.fracture_ms, r.mass_rel_error, r.momentum_rel_error,
+                 r.max_energy_ratio, r.hash.c_str(), r.ms_load, r.ms_solve, r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_world,
+                 r.ms_shapes, r.prepare_ms, r.step_ms, r.collision_parts, r.impact_speed_change, r.max_piece_speed, r.dissipated_energy, run.point,
+                 r.error.c_str());
   }
   return std::fclose(f) == 0;
 }
@@ -81,8 +83,8 @@ bool write_csv(const std::string& path, const std::vector<DropRun>& runs) {
 std::string summary_table(const SweepSpec& spec, const std::vector<DropRun>& runs) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %12s %8s %14s %18s %10s\n", "engine", spec.parameter.empty() ? "-" : spec.parameter.c_str(),
-                "drops", "median pieces", "median fracture ms", "broke");
+  std::snprintf(line, sizeof line, "%-8s %12s %8s %14s %18s %10s\n", "engine", spec.parameter.empty() ? "-" : spec.parameter.c_str(), "drops",
+                "median pieces", "median fracture ms", "broke");
   out += line;
   const int points = spec.parameter.empty() ? 1 : spec.steps;
   for (int i = 0; i < points; ++i)
@@ -98,8 +100,8 @@ std::string summary_table(const SweepSpec& spec, const std::vector<DropRun>& run
             ms.push_back(r.result.fracture_ms);
           }
         }
-      std::snprintf(line, sizeof line, "%-8s %12.4g %8d %14.1f %18.2f %7d/%d\n", engine.c_str(),
-                    spec.parameter.empty() ? 0.0 : sweep_value(spec, i), n, median(pieces), median(ms), broke, n);
+      std::snprintf(line, sizeof line, "%-8s %12.4g %8d %14.1f %18.2f %7d/%d\n", engine.c_str(), spec.parameter.empty() ? 0.0 : sweep_value(spec, i),
+                    n, median(pieces), median(ms), broke, n);
       out += line;
     }
   return out;

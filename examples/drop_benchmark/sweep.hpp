@@ -11,12 +11,12 @@
 namespace drop {
 
 struct SweepSpec {
-  std::string parameter;            ///< "height" (linear steps) or "toughness" (log-spaced); empty: no sweep
-  double from = 0, to = 0;          ///< range of the parameter (m or J/m^2)
-  int steps = 1;                    ///< sweep points, ends included
-  int repeat = 1;                   ///< seeds per point: seed, seed + 1, ...
-  std::vector<std::string> engines; ///< each point runs on every engine listed
-  int jobs = 1;                     ///< drops run at once (threads)
+  std::string parameter;             ///< "height" (linear steps) or "toughness" (log-spaced); empty: no sweep
+  double from = 0, to = 0;           ///< range of the parameter (m or J/m^2)
+  int steps = 1;                     ///< sweep points, ends included
+  int repeat = 1;                    ///< seeds per point: seed, seed + 1, ...
+  std::vector<std::string> engines;  ///< each point runs on every engine listed
+  int jobs = 1;                      ///< drops run at once (threads)
 };
 
 struct DropRun {

@@ -53,7 +53,8 @@ Balance check_balance(const PreparedBody<double>& body, const RigidMotion<double
   }
   const Eigen::Vector3d p0 = parent.mass * motion.linear_velocity;
   const Eigen::Vector3d l0 = parent.center.cross(p0) + parent.inertia * motion.angular_velocity;
-  const double k0 = 0.5 * parent.mass * motion.linear_velocity.squaredNorm() + 0.5 * motion.angular_velocity.dot(parent.inertia * motion.angular_velocity);
+  const double k0 =
+      0.5 * parent.mass * motion.linear_velocity.squaredNorm() + 0.5 * motion.angular_velocity.dot(parent.inertia * motion.angular_velocity);
   const double released = r.strain_energy - r.fracture_energy;
   // Momenta compared to the parent's (or to the momentum the crack impulses carry when it is at rest).
   double crack_scale = 0;
@@ -100,9 +101,12 @@ int run_fracture(const FractureOptions& o) {
   settings.seed = o.seed;
   settings.max_points = o.max_points;
   settings.tensile_strength = o.strength;
-  if (o.cut == "midpoint") settings.cut = CutPlacement::Midpoint;
-  else if (o.cut == "bisector") settings.cut = CutPlacement::Bisector;
-  else return report_bad_input("unknown cut placement '" + o.cut + "' (known: midpoint, bisector)");
+  if (o.cut == "midpoint")
+    settings.cut = CutPlacement::Midpoint;
+  else if (o.cut == "bisector")
+    settings.cut = CutPlacement::Bisector;
+  else
+    return report_bad_input("unknown cut placement '" + o.cut + "' (known: midpoint, bisector)");
   if (o.toughness != 0 && !(o.toughness > 0 && std::isfinite(o.toughness))) return report_bad_input("--Gc must be a positive number of J/m^2");
   if (o.strength != -1 && !(o.strength >= 0 && std::isfinite(o.strength))) return report_bad_input("--strength must be a number of Pa >= 0");
 
@@ -144,18 +148,19 @@ int run_fracture(const FractureOptions& o) {
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(broken->hash));
   const double Gc = o.toughness > 0 ? o.toughness : material->toughness;
-  std::printf("%s: %d tets, %s (Gc %.4g J/m^2); strain energy %.6g J, eta*E_S %.6g J\n", o.mesh.input.c_str(), body->num_tets(),
-              o.material.c_str(), Gc, r.strain_energy, r.available_energy);
+  std::printf("%s: %d tets, %s (Gc %.4g J/m^2); strain energy %.6g J, eta*E_S %.6g J\n", o.mesh.input.c_str(), body->num_tets(), o.material.c_str(),
+              Gc, r.strain_energy, r.available_energy);
   if (!r.fractured) {
     std::printf("  no fracture: %s\n", r.reason.c_str());
   } else {
-    std::printf("  %zu pieces from %d points (%d tets cut, %d small pieces merged); crack area %.6g m^2, fracture energy %.6g J\n",
-                r.pieces.size(), r.points, r.split_tets, r.merged_pieces, r.crack_area, r.fracture_energy);
-    std::printf("  conservation (relative errors): volume %.2e, momentum %.2e, angular momentum %.2e, energy balance %.2e; "
-                "surfaces %s\n",
-                b.volume, b.linear, b.angular, b.energy, b.surfaces_closed ? "closed" : "NOT CLOSED");
-    std::printf("  time: solve %.2f ms, points %.2f ms, split %.2f ms, pieces %.2f ms, velocity %.2f ms, total %.2f ms\n", ms_solve,
-                r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, ms_total);
+    std::printf("  %zu pieces from %d points (%d tets cut, %d small pieces merged); crack area %.6g m^2, fracture energy %.6g J\n", r.pieces.size(),
+                r.points, r.split_tets, r.merged_pieces, r.crack_area, r.fracture_energy);
+    std::printf(
+        "  conservation (relative errors): volume %.2e, momentum %.2e, angular momentum %.2e, energy balance %.2e; "
+        "surfaces %s\n",
+        b.volume, b.linear, b.angular, b.energy, b.surfaces_closed ? "closed" : "NOT CLOSED");
+    std::printf("  time: solve %.2f ms, points %.2f ms, split %.2f ms, pieces %.2f ms, velocity %.2f ms, total %.2f ms\n", ms_solve, r.ms_points,
+                r.ms_split, r.ms_pieces, r.ms_velocity, ms_total);
     if (!o.out.empty()) std::printf("  wrote %zu piece OBJs and pieces.vtk to %s\n", r.pieces.size(), o.out.c_str());
   }
   JsonLine json;
@@ -165,7 +170,10 @@ int run_fracture(const FractureOptions& o) {
   json.add("max_principal_stress", r.max_principal_stress);
   json.add("volume_rel_error", b.volume).add("linear_momentum_rel_error", b.linear).add("angular_momentum_rel_error", b.angular);
   json.add("energy_balance_rel_error", b.energy).add("all_surfaces_closed", b.surfaces_closed);
-  if (r.fractured) json.add("min_piece_volume", b.min_piece_volume); else json.null("min_piece_volume");
+  if (r.fractured)
+    json.add("min_piece_volume", b.min_piece_volume);
+  else
+    json.null("min_piece_volume");
   json.add("hash", std::string(hash));
   if (!r.fractured) json.add("reason", r.reason);
   json.raw("ms", JsonLine()

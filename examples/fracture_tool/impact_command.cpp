@@ -89,18 +89,18 @@ int run_impact(const ImpactOptions& o) {
   const ContactPatch& p = load->patches.at(0);
   const double max_u = sol->displacements.rowwise().norm().maxCoeff();
   const double max_principal = std::max(0.0, energy->max_principal_stress);
-  std::printf("%s: %d nodes, %d tets, mass %.6g kg, material %s\n", o.mesh.input.c_str(), mesh->num_nodes(), mesh->num_tets(),
-              body->mass.mass, o.material.c_str());
-  std::printf("  contact at (%.6g, %.6g, %.6g) m (projected %.3g m), approach speed %.4g m/s%s, R* %.4g m, M* %.6g kg\n", p.point.x(),
-              p.point.y(), p.point.z(), p.projection_distance, p.approach_speed, p.speed_from_impulse ? " (from the impulse)" : "",
-              p.effective_radius, p.effective_mass);
+  std::printf("%s: %d nodes, %d tets, mass %.6g kg, material %s\n", o.mesh.input.c_str(), mesh->num_nodes(), mesh->num_tets(), body->mass.mass,
+              o.material.c_str());
+  std::printf("  contact at (%.6g, %.6g, %.6g) m (projected %.3g m), approach speed %.4g m/s%s, R* %.4g m, M* %.6g kg\n", p.point.x(), p.point.y(),
+              p.point.z(), p.projection_distance, p.approach_speed, p.speed_from_impulse ? " (from the impulse)" : "", p.effective_radius,
+              p.effective_mass);
   std::printf("  contact time %.4e s%s, force %.6g N, Hertz radius %.4e m, patch %.4e m over %d nodes%s\n", p.contact_time,
               o.contact_time > 0 ? " (given)" : " (Hertz)", p.force.norm(), p.hertz_radius, p.patch_radius, p.nodes,
               p.patch_clamped ? " (raised to about one triangle)" : "");
-  std::printf("  %s, %s: net force %.2e, net moment %.2e (relative)%s\n", o.bc.c_str(), o.mode.c_str(), load->net_force_rel,
-              load->net_moment_rel, ls.boundary == BoundaryCondition::LocalRadius ? " (the fixed nodes react)" : "");
-  std::printf("  %d iteration(s)%s, residual %.3e, %d inverted tets; max displacement %.4e m, max principal stress %.4e Pa\n",
-              sol->iterations, sol->converged ? "" : " (NOT CONVERGED)", sol->residual, sol->inverted_count, max_u, max_principal);
+  std::printf("  %s, %s: net force %.2e, net moment %.2e (relative)%s\n", o.bc.c_str(), o.mode.c_str(), load->net_force_rel, load->net_moment_rel,
+              ls.boundary == BoundaryCondition::LocalRadius ? " (the fixed nodes react)" : "");
+  std::printf("  %d iteration(s)%s, residual %.3e, %d inverted tets; max displacement %.4e m, max principal stress %.4e Pa\n", sol->iterations,
+              sol->converged ? "" : " (NOT CONVERGED)", sol->residual, sol->inverted_count, max_u, max_principal);
   std::printf("  strain energy %.6e J", energy->total);
   if (std::isfinite(ke_loss)) std::printf(" (kinetic energy removed %.6e J%s)", ke_loss, cap.capped ? ": would be capped" : "");
   std::printf("; prepare %.1f ms, load + solve %.2f ms, energy %.2f ms\n", ms_prepare, ms_solve, ms_energy);
@@ -110,7 +110,10 @@ int run_impact(const ImpactOptions& o) {
   json.add("net_force_rel", load->net_force_rel).add("net_moment_rel", load->net_moment_rel);
   json.add("iterations", sol->iterations).add("converged", sol->converged).add("residual", sol->residual);
   json.raw("point", json_vector(p.point)).add("max_displacement", max_u).add("max_principal_stress", max_principal);
-  if (std::isfinite(ke_loss)) json.add("kinetic_energy_removed", ke_loss); else json.null("kinetic_energy_removed");
+  if (std::isfinite(ke_loss))
+    json.add("kinetic_energy_removed", ke_loss);
+  else
+    json.null("kinetic_energy_removed");
   json.raw("ms", JsonLine().add("prepare", ms_prepare).add("solve", ms_solve).add("energy", ms_energy).str());
   std::printf("%s\n", json.str().c_str());
   return kOk;

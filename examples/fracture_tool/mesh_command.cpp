@@ -57,25 +57,30 @@ int run_mesh(const MeshOptions& o) {
   std::printf("%s: %d nodes, %d tets, %d boundary faces, %d component(s)\n", name.c_str(), mesh.num_nodes(), mesh.num_tets(),
               static_cast<int>(mesh.boundary_faces.rows()), report.components);
   std::printf("  volume %.6g m^3", q.volume);
-  if (from_surface)
-    std::printf(" (surface encloses %.6g m^3: %+.3f%%)", report.surface_volume, 100 * (q.volume / report.surface_volume - 1));
+  if (from_surface) std::printf(" (surface encloses %.6g m^3: %+.3f%%)", report.surface_volume, 100 * (q.volume / report.surface_volume - 1));
   std::printf("\n  dihedral angles %.2f .. %.2f deg, %d inverted tets\n", q.min_dihedral_deg, q.max_dihedral_deg, q.inverted);
   if (from_surface) {
     const double h = report.cell_size;
     std::printf("  cell %.4g m (%d pass%s); boundary nodes within %.3g m of the surface (%.3f cells)\n", h, report.passes,
                 report.passes == 1 ? "" : "es", report.boundary_distance_max, report.boundary_distance_max / h);
-    std::printf("  sharp features rounded by up to %.3g m (%.3f cells): farthest input vertex from the mesh\n",
-                report.surface_to_mesh_max, report.surface_to_mesh_max / h);
-    std::printf("  time: surface checks %.1f ms, signed distance %.1f ms, stuffing %.1f ms, measurements %.1f ms\n",
-                report.ms_surface, report.ms_distance, report.ms_stuffing, report.ms_report);
+    std::printf("  sharp features rounded by up to %.3g m (%.3f cells): farthest input vertex from the mesh\n", report.surface_to_mesh_max,
+                report.surface_to_mesh_max / h);
+    std::printf("  time: surface checks %.1f ms, signed distance %.1f ms, stuffing %.1f ms, measurements %.1f ms\n", report.ms_surface,
+                report.ms_distance, report.ms_stuffing, report.ms_report);
   }
   if (!o.out.empty()) std::printf("  wrote %s\n", o.out.c_str());
 
   JsonLine json;
   json.add("nodes", mesh.num_nodes()).add("tets", mesh.num_tets()).add("volume", q.volume);
-  if (from_surface) json.add("surface_volume", report.surface_volume); else json.null("surface_volume");
+  if (from_surface)
+    json.add("surface_volume", report.surface_volume);
+  else
+    json.null("surface_volume");
   json.add("min_dihedral_deg", q.min_dihedral_deg).add("max_dihedral_deg", q.max_dihedral_deg).add("inverted", q.inverted);
-  if (from_surface) json.add("boundary_distance_max", report.boundary_distance_max); else json.null("boundary_distance_max");
+  if (from_surface)
+    json.add("boundary_distance_max", report.boundary_distance_max);
+  else
+    json.null("boundary_distance_max");
   json.add("input_open", false).add("components", report.components);
   if (from_surface) {
     json.add("cell", report.cell_size).add("surface_to_mesh_max", report.surface_to_mesh_max);

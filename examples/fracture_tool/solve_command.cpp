@@ -129,14 +129,12 @@ int run_solve(const SolveOptions& o) {
   const double ms = ms_since(t0);
   const double max_u = sol->displacements.rowwise().norm().maxCoeff();
 
-  std::printf("%s: %d nodes, %d tets; material %s; %zu fixed nodes; total force (%.6g, %.6g, %.6g) N\n", o.mesh.input.c_str(), N,
-              mesh->num_tets(), material_name.c_str(), load.fixed_nodes.size(), load.forces.col(0).sum(), load.forces.col(1).sum(),
-              load.forces.col(2).sum());
+  std::printf("%s: %d nodes, %d tets; material %s; %zu fixed nodes; total force (%.6g, %.6g, %.6g) N\n", o.mesh.input.c_str(), N, mesh->num_tets(),
+              material_name.c_str(), load.fixed_nodes.size(), load.forces.col(0).sum(), load.forces.col(1).sum(), load.forces.col(2).sum());
   std::printf("  %s solve (%s): %d iteration(s)%s, residual %.3e, %d inverted tets\n", o.mode.c_str(),
-              to_string(resolve_backend<double>(body->solver_settings.backend)), sol->iterations, sol->converged ? "" : " (NOT CONVERGED)", sol->residual,
-              sol->inverted_count);
-  std::printf("  strain energy %.6e J, max displacement %.6e m, %.1f ms (factorization %.1f ms)\n", energy->total, max_u, ms,
-              sol->ms_system);
+              to_string(resolve_backend<double>(body->solver_settings.backend)), sol->iterations, sol->converged ? "" : " (NOT CONVERGED)",
+              sol->residual, sol->inverted_count);
+  std::printf("  strain energy %.6e J, max displacement %.6e m, %.1f ms (factorization %.1f ms)\n", energy->total, max_u, ms, sol->ms_system);
   JsonLine json;
   json.add("strain_energy", energy->total).add("max_displacement", max_u).add("iterations", sol->iterations);
   json.add("residual", sol->residual).add("converged", sol->converged).add("inverted", sol->inverted_count);

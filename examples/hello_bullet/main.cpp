@@ -40,8 +40,7 @@ int main(int argc, char** argv) {
   for (int step = 0; step < 120; ++step) {
     dynamics.stepSimulation(1.0 / 60, 0);  // one 60 Hz step
     for (const fracture::FractureEvent& e : system.update().events)
-      std::printf("t = %.3f s: broke into %zu pieces (strain energy %.1f J, %.1f ms)\n", step / 60.0, e.pieces.size(), e.strain_energy,
-                  e.ms.total);
+      std::printf("t = %.3f s: broke into %zu pieces (strain energy %.1f J, %.1f ms)\n", step / 60.0, e.pieces.size(), e.strain_energy, e.ms.total);
   }
   dynamics.removeRigidBody(&ground);
 }

@@ -41,11 +41,10 @@ int main(int argc, char** argv) {
     for (int step = 0; step < 120; ++step) {  // your step, 60 Hz: collide, solve, then after_step
       dSpaceCollide(space, &world, near_callback);
       dWorldQuickStep(dynamics, 1.0 / 60);  // dWorldStep is cubic in the contacts: seconds per step once the pieces land
-      world.after_step(1.0 / 60);  // reads the joints' feedback before they are destroyed
+      world.after_step(1.0 / 60);           // reads the joints' feedback before they are destroyed
       dJointGroupEmpty(world.contact_group());
       for (const fracture::FractureEvent& e : system.update().events)
-        std::printf("t = %.3f s: broke into %zu pieces (strain energy %.1f J, %.1f ms)\n", step / 60.0, e.pieces.size(),
-                    e.strain_energy, e.ms.total);
+        std::printf("t = %.3f s: broke into %zu pieces (strain energy %.1f J, %.1f ms)\n", step / 60.0, e.pieces.size(), e.strain_energy, e.ms.total);
     }
   }  // the adapter and the system go before the world they refer to
   dSpaceDestroy(space);

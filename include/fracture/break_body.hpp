@@ -56,9 +56,9 @@ struct BreakInput {
 
 /// Wall-clock time of each phase (ms).
 struct BreakTimings {
-  double load = 0, solve = 0;  ///< contact load; quasi-static solve and strain energy
+  double load = 0, solve = 0;                              ///< contact load; quasi-static solve and strain energy
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
-  double shapes = 0;  ///< collision shapes (their work summed over threads when run in parallel is not shown)
+  double shapes = 0;                                       ///< collision shapes (their work summed over threads when run in parallel is not shown)
   double total = 0;
 };
 
@@ -67,17 +67,17 @@ struct BrokenBody {
   bool broken = false;
   HoldReason hold = HoldReason::None;  ///< why it held
   std::string reason;                  ///< the same, with its numbers
-  FractureResult<double> result;  ///< the pieces (rest frame), their mass properties and velocities
-  std::vector<PieceShape> shapes; ///< per piece (empty unless BreakSettings::collision_shapes)
-  std::vector<ContactPatch> patches;  ///< how each contact reached the mesh
-  double strain_energy_uncapped = 0;  ///< E_S of the solve (J)
-  double kinetic_energy_removed = 0;  ///< the cap (J)
-  double strain_energy = 0;           ///< E_S after the cap (J)
-  double contact_time = 0;            ///< t_c of the longest contact (s)
-  int fracture_attempts = 0;          ///< fracture_body runs (more than one: redone for max_pieces)
-  std::string budget;                 ///< non-empty when max_pieces changed or stopped the result
+  FractureResult<double> result;       ///< the pieces (rest frame), their mass properties and velocities
+  std::vector<PieceShape> shapes;      ///< per piece (empty unless BreakSettings::collision_shapes)
+  std::vector<ContactPatch> patches;   ///< how each contact reached the mesh
+  double strain_energy_uncapped = 0;   ///< E_S of the solve (J)
+  double kinetic_energy_removed = 0;   ///< the cap (J)
+  double strain_energy = 0;            ///< E_S after the cap (J)
+  double contact_time = 0;             ///< t_c of the longest contact (s)
+  int fracture_attempts = 0;           ///< fracture_body runs (more than one: redone for max_pieces)
+  std::string budget;                  ///< non-empty when max_pieces changed or stopped the result
   BreakTimings ms;
-  std::uint64_t hash = 0;             ///< hash_pieces(result) when broken
+  std::uint64_t hash = 0;  ///< hash_pieces(result) when broken
 };
 
 /// The temporaries of break_body, kept between calls (one per thread).
@@ -88,8 +88,8 @@ struct BreakScratch {
 /// Runs the pipeline of one impact (see the header comment). `executor` (optional) computes the
 /// pieces' collision shapes in parallel; the result does not depend on it. Errors: the stages'
 /// (bad impact, a solve that failed, NaN energies, bad fracture settings).
-inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const BreakInput& input, const BreakSettings& settings,
-                                     BreakScratch& scratch, Executor* executor = nullptr) {
+inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const BreakInput& input, const BreakSettings& settings, BreakScratch& scratch,
+                                     Executor* executor = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   auto tp = t0;
   BrokenBody out;
@@ -105,8 +105,7 @@ inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const Bre
   for (const ContactPatch& p : out.patches) out.contact_time = std::max(out.contact_time, p.contact_time);
 
   out.strain_energy_uncapped = energy->total;
-  out.kinetic_energy_removed =
-      std::isinf(input.kinetic_energy_removed) ? body_kinetic_energy_loss(body, input.impact) : input.kinetic_energy_removed;
+  out.kinetic_energy_removed = std::isinf(input.kinetic_energy_removed) ? body_kinetic_energy_loss(body, input.impact) : input.kinetic_energy_removed;
   if (settings.cap_energy) apply_energy_cap(cap_strain_energy(energy->total, out.kinetic_energy_removed), energy.value());
   out.strain_energy = energy->total;
 

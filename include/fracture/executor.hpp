@@ -46,10 +46,11 @@ class ThreadPool final : public Executor {
   explicit ThreadPool(int threads = 0, int nice = 0) {
     const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     workers_.reserve(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) workers_.emplace_back([this, nice] {
-      lower_priority(nice);
-      run();
-    });
+    for (int i = 0; i < n; ++i)
+      workers_.emplace_back([this, nice] {
+        lower_priority(nice);
+        run();
+      });
   }
   ~ThreadPool() override {
     {

@@ -74,12 +74,12 @@ struct FractureSettings {
   SamplingWeight sampling = SamplingWeight::StrainEnergy;
   PartitionDistance distance = PartitionDistance::Euclidean;
   CutPlacement cut = CutPlacement::Midpoint;
-  double cut_clamp = 0.1;                  ///< cut points keep this fraction away from nodes
-  std::uint64_t seed = 1;                  ///< same seed, same pieces
-  int max_points = 256;                    ///< budget of fracture points per event
-  double min_piece_volume = 0;             ///< (m^3); 0 uses min_piece_volume_fraction
-  double min_piece_volume_fraction = 1e-4; ///< of the body's volume, when min_piece_volume is 0
-  bool always_break = false;               ///< the thesis: break into two at least, whatever the energy
+  double cut_clamp = 0.1;                   ///< cut points keep this fraction away from nodes
+  std::uint64_t seed = 1;                   ///< same seed, same pieces
+  int max_points = 256;                     ///< budget of fracture points per event
+  double min_piece_volume = 0;              ///< (m^3); 0 uses min_piece_volume_fraction
+  double min_piece_volume_fraction = 1e-4;  ///< of the body's volume, when min_piece_volume is 0
+  bool always_break = false;                ///< the thesis: break into two at least, whatever the energy
   /// (Pa) a crack needs a principal stress above this somewhere; < 0: the material's tensile
   /// strength; 0: no stress criterion (the energy alone decides, the thesis)
   double tensile_strength = -1;
@@ -123,32 +123,32 @@ struct FractureResult {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   bool fractured = false;
   HoldReason hold = HoldReason::None;  ///< why the body did not break
-  std::string reason;              ///< the same, with its numbers (empty when it broke)
-  double strain_energy = 0;        ///< E_S (J)
-  double available_energy = 0;     ///< eta times crack_energy_source (J): what cracks may consume
-  double crack_energy_source = 0;  ///< E_S, or with CrackEnergy::AboveStrength the strain energy above the strength's density (J)
-  double max_principal_stress = 0; ///< the largest principal stress of any tet (Pa, tension positive)
-  double fracture_energy = 0;      ///< E_F = Gc A_F of the final cracks (J)
-  double crack_area = 0;           ///< A_F (m^2)
-  double incremental_crack_area = 0;  ///< A_F as the point loop tracked it: crack_area to rounding when no piece was merged
-  int points = 0;                  ///< fracture points used
+  std::string reason;                  ///< the same, with its numbers (empty when it broke)
+  double strain_energy = 0;            ///< E_S (J)
+  double available_energy = 0;         ///< eta times crack_energy_source (J): what cracks may consume
+  double crack_energy_source = 0;      ///< E_S, or with CrackEnergy::AboveStrength the strain energy above the strength's density (J)
+  double max_principal_stress = 0;     ///< the largest principal stress of any tet (Pa, tension positive)
+  double fracture_energy = 0;          ///< E_F = Gc A_F of the final cracks (J)
+  double crack_area = 0;               ///< A_F (m^2)
+  double incremental_crack_area = 0;   ///< A_F as the point loop tracked it: crack_area to rounding when no piece was merged
+  int points = 0;                      ///< fracture points used
   bool points_budget_reached = false;
-  int split_tets = 0;              ///< parent tets cut
-  int merged_pieces = 0;           ///< small pieces merged into neighbours
+  int split_tets = 0;     ///< parent tets cut
+  int merged_pieces = 0;  ///< small pieces merged into neighbours
   std::vector<Piece<Scalar>> pieces;
-  std::vector<MassProperties<Scalar>> mass;      ///< per piece (kg, m, kg m^2 about the centre)
-  std::vector<PrincipalFrame<Scalar>> principal; ///< per piece
-  std::vector<Vec3> linear_velocity;             ///< per piece, of its centre of mass (m/s)
-  std::vector<Vec3> angular_velocity;            ///< per piece (rad/s)
-  double tau = 0, tau_a = 0, tau_b = 0;          ///< the tau solve (s, J/s^2, J/s)
-  double kinetic_energy_gain = 0;  ///< Delta KE of the pieces over the parent's rigid motion (J), <= E_S - E_F
-  double dissipated_energy = 0;    ///< E_S - E_F - Delta KE (J), >= 0: what PieceSpeeds::LocalEnergy did not give the pieces
-  int speed_limited_pieces = 0;    ///< pieces held to their own energy (PieceSpeeds::LocalEnergy)
-  double max_relative_speed = 0;   ///< largest piece-centre speed relative to the parent's rigid motion (m/s)
+  std::vector<MassProperties<Scalar>> mass;       ///< per piece (kg, m, kg m^2 about the centre)
+  std::vector<PrincipalFrame<Scalar>> principal;  ///< per piece
+  std::vector<Vec3> linear_velocity;              ///< per piece, of its centre of mass (m/s)
+  std::vector<Vec3> angular_velocity;             ///< per piece (rad/s)
+  double tau = 0, tau_a = 0, tau_b = 0;           ///< the tau solve (s, J/s^2, J/s)
+  double kinetic_energy_gain = 0;                 ///< Delta KE of the pieces over the parent's rigid motion (J), <= E_S - E_F
+  double dissipated_energy = 0;                   ///< E_S - E_F - Delta KE (J), >= 0: what PieceSpeeds::LocalEnergy did not give the pieces
+  int speed_limited_pieces = 0;                   ///< pieces held to their own energy (PieceSpeeds::LocalEnergy)
+  double max_relative_speed = 0;                  ///< largest piece-centre speed relative to the parent's rigid motion (m/s)
   /// v_e = sqrt(2 psi_max / rho) (m/s): with LocalEnergy no piece's own share moves it faster
   /// than this relative to the parent; the common momentum correction (correction_speed) adds to it
   double elastic_speed_bound = 0;
-  double correction_speed = 0;     ///< (m/s) see local_energy_limit.hpp
+  double correction_speed = 0;                                         ///< (m/s) see local_energy_limit.hpp
   double ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0;  ///< phase times (ms)
 };
 
@@ -184,7 +184,8 @@ Scalar tet_crack_area(const TetMesh<Scalar>& mesh, const std::array<int, 4>& ids
                       const SplitSettings& split) {
   std::array<Eigen::Matrix<Scalar, 3, 1>, 4> x;
   for (int k = 0; k < 4; ++k) x[static_cast<size_t>(k)] = mesh.nodes.row(ids[static_cast<size_t>(k)]).transpose();
-  return split_crack_area<Scalar>(ids, x, o, [&](int k) { return partition.point(k); }, split);
+  return split_crack_area<Scalar>(
+      ids, x, o, [&](int k) { return partition.point(k); }, split);
 }
 
 // The crack area of a piece (m^2): its faces tagged kCrackTag.
@@ -283,8 +284,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   const double psi_strength = settings.crack_energy == CrackEnergy::AboveStrength && strength > 0 && !settings.always_break
                                   ? strength * strength / (2 * material.youngs_modulus)
                                   : 0.0;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weight =
-      settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weight = settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density;
   r.crack_energy_source = energy.total;
   if (psi_strength > 0) {
     r.crack_energy_source = 0;
@@ -298,8 +298,8 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   const EnergyCdf cdf(weight);
   if (!(cdf.total() > 0) || !(energy.total > 0)) {
     r.hold = HoldReason::NoEnergy;
-    r.reason = psi_strength > 0 ? "no strain energy above the strength's energy density (" + std::to_string(psi_strength) + " J/m^3)"
-                                : "no strain energy";
+    r.reason =
+        psi_strength > 0 ? "no strain energy above the strength's energy density (" + std::to_string(psi_strength) + " J/m^3)" : "no strain energy";
     return r;
   }
   const double mean_density = energy.total / static_cast<double>(volume.sum());
@@ -435,10 +435,10 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
   PieceSettings piece_settings;
   piece_settings.split = split;
   piece_settings.density = material.density;
-  piece_settings.min_volume = settings.min_piece_volume > 0 ? settings.min_piece_volume
-                                                            : settings.min_piece_volume_fraction * static_cast<double>(volume.sum());
-  PieceSet<Scalar> set =
-      build_pieces(mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces, &energy.energy_density);
+  piece_settings.min_volume =
+      settings.min_piece_volume > 0 ? settings.min_piece_volume : settings.min_piece_volume_fraction * static_cast<double>(volume.sum());
+  PieceSet<Scalar> set = build_pieces(
+      mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces, &energy.energy_density);
   r.split_tets = set.split_tets;
   r.merged_pieces = set.merged;
   r.crack_area = static_cast<double>(set.crack_area);
@@ -464,8 +464,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     surfaces.push_back(&piece.surface);
     parents.push_back(&piece.surface_parent_tet);
   }
-  const TauVelocities<Scalar> tau =
-      tau_velocities(surfaces, parents, energy.stress, r.mass, motion, r.strain_energy - r.fracture_energy);
+  const TauVelocities<Scalar> tau = tau_velocities(surfaces, parents, energy.stress, r.mass, motion, r.strain_energy - r.fracture_energy);
   r.tau = tau.tau;
   r.tau_a = tau.a;
   r.tau_b = tau.b;
@@ -506,10 +505,12 @@ std::uint64_t hash_pieces(const FractureResult<Scalar>& r) {
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&, const Material&,
-    const RigidMotion<double>&, const FractureSettings&);
-FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&, const Material&,
-    const RigidMotion<double>&, const FractureSettings&, FractureScratch<double>&);
+FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&,
+                                                                                       const Material&, const RigidMotion<double>&,
+                                                                                       const FractureSettings&);
+FRACTURE_EXTERN_TEMPLATE_FRACTURE Result<FractureResult<double>> fracture_body<double>(const TetMesh<double>&, const StrainEnergy<double>&,
+                                                                                       const Material&, const RigidMotion<double>&,
+                                                                                       const FractureSettings&, FractureScratch<double>&);
 FRACTURE_EXTERN_TEMPLATE_FRACTURE std::uint64_t hash_pieces<double>(const FractureResult<double>&);
 }  // namespace fracture
 #endif

@@ -11,23 +11,23 @@ namespace fracture {
 
 /// What kind of problem an Error reports. The message says the specifics (file, counts, indices).
 enum class ErrorCode {
-  InvalidArgument,     ///< a parameter out of its valid range
-  FileNotFound,        ///< cannot open the file
-  EmptyFile,           ///< the file holds no data
-  TruncatedFile,       ///< the file ends before the data it announces
-  ParseError,          ///< malformed content
-  UnsupportedFormat,   ///< unknown extension or format version
-  NonFiniteValue,      ///< NaN or Inf in coordinates or inputs
-  IndexOutOfRange,     ///< an element references a node that does not exist
-  DegenerateElement,   ///< zero-volume tet or zero-area triangle
-  InvertedElement,     ///< tet with negative orientation that cannot be fixed unambiguously
-  OpenSurface,         ///< surface has boundary edges (holes)
-  NonManifold,         ///< an edge shared by more than two faces, or inconsistent orientation
-  FlatSurface,         ///< the surface encloses no volume
-  TooSmall,            ///< body smaller than the mesher can resolve
-  NotConverged,        ///< an iterative method did not converge
-  BudgetExceeded,      ///< a configured budget stopped the computation
-  InternalError,       ///< a broken invariant inside the library (a bug: please report)
+  InvalidArgument,    ///< a parameter out of its valid range
+  FileNotFound,       ///< cannot open the file
+  EmptyFile,          ///< the file holds no data
+  TruncatedFile,      ///< the file ends before the data it announces
+  ParseError,         ///< malformed content
+  UnsupportedFormat,  ///< unknown extension or format version
+  NonFiniteValue,     ///< NaN or Inf in coordinates or inputs
+  IndexOutOfRange,    ///< an element references a node that does not exist
+  DegenerateElement,  ///< zero-volume tet or zero-area triangle
+  InvertedElement,    ///< tet with negative orientation that cannot be fixed unambiguously
+  OpenSurface,        ///< surface has boundary edges (holes)
+  NonManifold,        ///< an edge shared by more than two faces, or inconsistent orientation
+  FlatSurface,        ///< the surface encloses no volume
+  TooSmall,           ///< body smaller than the mesher can resolve
+  NotConverged,       ///< an iterative method did not converge
+  BudgetExceeded,     ///< a configured budget stopped the computation
+  InternalError,      ///< a broken invariant inside the library (a bug: please report)
 };
 
 /// Short stable name of an error code, for logs and JSON.
@@ -82,8 +82,8 @@ struct Error {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : state_(std::move(value)) {}          // NOLINT: implicit by design
-  Result(Error error) : state_(std::move(error)) {}      // NOLINT: implicit by design
+  Result(T value) : state_(std::move(value)) {}      // NOLINT: implicit by design
+  Result(Error error) : state_(std::move(error)) {}  // NOLINT: implicit by design
   Result(ErrorCode code, std::string message) : state_(Error{code, std::move(message)}) {}
 
   bool ok() const { return state_.index() == 0; }

@@ -12,10 +12,10 @@
 #include <set>
 #include <string>
 
+using Eigen::Vector3d;
 using fracture::BodyId;
 using fracture::RigidBodyDesc;
 using fracture::bullet::BulletWorld;
-using Eigen::Vector3d;
 
 namespace {
 
@@ -25,8 +25,7 @@ constexpr double g = 9.81;
 RigidBodyDesc box_desc(const Vector3d& half, double mass, const Vector3d& position) {
   RigidBodyDesc d;
   std::vector<Vector3d> corners;
-  for (int i = 0; i < 8; ++i)
-    corners.emplace_back((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(), (i & 4 ? 1 : -1) * half.z());
+  for (int i = 0; i < 8; ++i) corners.emplace_back((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(), (i & 4 ? 1 : -1) * half.z());
   d.parts.push_back(corners);
   d.mass = mass;
   const Vector3d s = half.cwiseProduct(half);
@@ -35,9 +34,7 @@ RigidBodyDesc box_desc(const Vector3d& half, double mass, const Vector3d& positi
   return d;
 }
 
-RigidBodyDesc cube_desc(double half, double mass, const Vector3d& position) {
-  return box_desc(Vector3d::Constant(half), mass, position);
-}
+RigidBodyDesc cube_desc(double half, double mass, const Vector3d& position) { return box_desc(Vector3d::Constant(half), mass, position); }
 
 // Sum of the impulses received by body `a` in the events (flipping those where it is `b`).
 Vector3d impulse_on(const BulletWorld& w, BodyId body, int step = -1) {
@@ -82,7 +79,7 @@ TEST_CASE("BulletWorld ids: create, destroy, stale ids, new generation on slot r
 
   const BodyId c = w->create_body(cube_desc(0.1, 1, {2, 0, 1}));
   REQUIRE(c.valid());
-  CHECK(c.index == a.index);  // the slot is reused...
+  CHECK(c.index == a.index);            // the slot is reused...
   CHECK(c.generation != a.generation);  // ...under a new generation
   CHECK_FALSE(w->body_state(a).has_value());
   CHECK(w->body_state(c).has_value());
@@ -480,7 +477,7 @@ TEST_CASE("BulletWorld CCD stops small fast debris at a thin wall", "[bullet]") 
     fracture::bullet::BodySettings s;
     s.ccd = ccd;
     w->set_body_settings(s);
-    w->add_static_box({1, 1, 0.01}, {0, 0, 0});  // 2 cm thick
+    w->add_static_box({1, 1, 0.01}, {0, 0, 0});             // 2 cm thick
     RigidBodyDesc d = cube_desc(0.01, 0.01, {0, 0, 0.77});  // a 2 cm cube at 30 m/s: 0.5 m per step
     d.linear_velocity = {0, 0, -30};
     const BodyId id = w->create_body(d);
@@ -514,8 +511,7 @@ namespace {
 fracture::ConvexHull box_hull(const Vector3d& half, double margin) {
   fracture::ConvexHull h;
   const Vector3d inner = half - Vector3d::Constant(margin);
-  for (int i = 0; i < 8; ++i)
-    h.vertices.emplace_back((i & 1 ? 1 : -1) * inner.x(), (i & 2 ? 1 : -1) * inner.y(), (i & 4 ? 1 : -1) * inner.z());
+  for (int i = 0; i < 8; ++i) h.vertices.emplace_back((i & 1 ? 1 : -1) * inner.x(), (i & 2 ? 1 : -1) * inner.y(), (i & 4 ? 1 : -1) * inner.z());
   h.face_vertices = {1, 3, 7, 5, 0, 4, 6, 2, 2, 6, 7, 3, 0, 1, 5, 4, 4, 5, 7, 6, 0, 2, 3, 1};  // +x -x +y -y +z -z
   for (int f = 0; f < 6; ++f) {
     Vector3d n = Vector3d::Zero();
@@ -643,8 +639,7 @@ TEST_CASE("BulletWorld create_bodies removes the parent and creates the pieces i
   w->add_ground_plane({0, 0, 1}, 0);
   const BodyId parent = w->create_body(cube_desc(0.2, 8, {0, 0, 0.2}));
   std::vector<RigidBodyDesc> descs;
-  for (int i = 0; i < 5; ++i)
-    descs.push_back(ready_box_desc(Vector3d::Constant(0.05), 0.5 + i, {0.3 * i, 0, 0.05}, w->collision_margin()));
+  for (int i = 0; i < 5; ++i) descs.push_back(ready_box_desc(Vector3d::Constant(0.05), 0.5 + i, {0.3 * i, 0, 0.05}, w->collision_margin()));
   descs[2].mass = 0;  // refused: its id is invalid, the others are made
   std::vector<BodyId> out(descs.size());
   w->create_bodies(descs.data(), descs.size(), parent, out.data());
@@ -793,8 +788,7 @@ TEST_CASE("BulletWorld last_error names the call, the body and the problem", "[b
   w->create_bodies(descs.data(), 2, BodyId{}, out.data());
   CHECK(out[0].valid());
   CHECK_FALSE(out[1].valid());
-  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") &&
-                                  Catch::Contains("not positive and finite"));
+  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") && Catch::Contains("not positive and finite"));
   RigidBodyDesc slippery = cube_desc(0.1, 1, {0, 0, 1});
   slippery.friction = -0.5;
   CHECK_FALSE(w->create_body(slippery).valid());

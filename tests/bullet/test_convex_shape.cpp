@@ -7,18 +7,17 @@
 #include <cmath>
 #include <random>
 
+using Eigen::Vector3d;
 using fracture::bullet::HullSettings;
 using fracture::bullet::make_hull_shape;
 using fracture::bullet::shrink_hull;
 using fracture::bullet::ShrunkHull;
-using Eigen::Vector3d;
 
 namespace {
 
 std::vector<Vector3d> box_points(const Vector3d& half, const Vector3d& centre = Vector3d::Zero()) {
   std::vector<Vector3d> p;
-  for (int i = 0; i < 8; ++i)
-    p.push_back(centre + Vector3d((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(), (i & 4 ? 1 : -1) * half.z()));
+  for (int i = 0; i < 8; ++i) p.push_back(centre + Vector3d((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(), (i & 4 ? 1 : -1) * half.z()));
   return p;
 }
 

@@ -44,9 +44,10 @@ TEST_CASE("cantilever tip deflection converges to Euler-Bernoulli/Timoshenko", "
     double tip_deflection = 0;
     for (const int i : tip) tip_deflection -= sol->displacements(i, 2) / static_cast<double>(tip.size());
     error[k] = std::abs(tip_deflection - timoshenko) / timoshenko;
-    std::printf("cantilever %3d x %d x %d cubes (%6d tets): tip deflection %.6e m, Timoshenko %.6e m (Euler-Bernoulli %.6e): "
-                "error %.2f%%\n",
-                10 * nb[k], nb[k], nb[k], mesh.num_tets(), tip_deflection, timoshenko, euler, 100 * error[k]);
+    std::printf(
+        "cantilever %3d x %d x %d cubes (%6d tets): tip deflection %.6e m, Timoshenko %.6e m (Euler-Bernoulli %.6e): "
+        "error %.2f%%\n",
+        10 * nb[k], nb[k], nb[k], mesh.num_tets(), tip_deflection, timoshenko, euler, 100 * error[k]);
   }
   // Linear tets are too stiff in bending (shear locking): the error falls with refinement.
   CHECK(error[1] < 0.6 * error[0]);

@@ -70,7 +70,8 @@ TEST_CASE("stiffness share: the engine's split of the impulse does not matter", 
     // As the engine split it, the load follows the split.
     ImpactLoadSettings engine;
     engine.share = ContactShare::Engine;
-    Result<ImpactLoad<double>> a = make_impact_load(beam(), landing(xs, splits[0]), engine), b = make_impact_load(beam(), landing(xs, splits[s]), engine);
+    Result<ImpactLoad<double>> a = make_impact_load(beam(), landing(xs, splits[0]), engine),
+                               b = make_impact_load(beam(), landing(xs, splits[s]), engine);
     REQUIRE(a.ok());
     REQUIRE(b.ok());
     CHECK((a->load.forces - b->load.forces).cwiseAbs().maxCoeff() > 1e-3 * a->load.forces.cwiseAbs().maxCoeff());

@@ -48,8 +48,10 @@ TEST_CASE("K_e is symmetric positive semi-definite with exactly six zero eigenva
     const double top = ev(11);
     int zeros = 0, positive = 0;
     for (int i = 0; i < 12; ++i) {
-      if (std::abs(ev(i)) <= 1e-10 * top) ++zeros;
-      else if (ev(i) > 1e-6 * top) ++positive;
+      if (std::abs(ev(i)) <= 1e-10 * top)
+        ++zeros;
+      else if (ev(i) > 1e-6 * top)
+        ++positive;
     }
     CHECK(zeros == 6);
     CHECK(positive == 6);
@@ -191,7 +193,8 @@ TEST_CASE("patch test: a linear displacement field is reproduced exactly", "[fem
     for (int i = 0; i < mesh.num_nodes(); ++i)
       if (boundary[static_cast<std::size_t>(i)]) load.fixed_nodes.push_back(i);
     load.fixed_displacements.resize(static_cast<Eigen::Index>(load.fixed_nodes.size()), 3);
-    for (std::size_t k = 0; k < load.fixed_nodes.size(); ++k) load.fixed_displacements.row(static_cast<Eigen::Index>(k)) = exact.row(load.fixed_nodes[k]);
+    for (std::size_t k = 0; k < load.fixed_nodes.size(); ++k)
+      load.fixed_displacements.row(static_cast<Eigen::Index>(k)) = exact.row(load.fixed_nodes[k]);
     SolveSettings settings;
     settings.mode = mode;
     settings.tolerance = 1e-14;

@@ -77,8 +77,8 @@ TEST_CASE("patch load keeps force and moment exactly and reaches several nodes",
   CHECK((F - p.force).norm() <= 1e-12 * p.force.norm());
   CHECK(M.norm() <= 1e-12 * p.force.norm() * p.patch_radius);
   CHECK(loaded == p.nodes);
-  std::printf("patch: t_c %.3e s, Hertz radius %.3e m, used %.3e m over %d nodes, R_body %.3f m\n", p.contact_time, p.hertz_radius,
-              p.patch_radius, p.nodes, p.radius_of_curvature);
+  std::printf("patch: t_c %.3e s, Hertz radius %.3e m, used %.3e m over %d nodes, R_body %.3f m\n", p.contact_time, p.hertz_radius, p.patch_radius,
+              p.nodes, p.radius_of_curvature);
   // A flat face: the radius estimate falls back to half the body size.
   CHECK(p.radius_of_curvature == Approx(0.5 * body->size));
 
@@ -157,7 +157,7 @@ TEST_CASE("point load energy keeps growing under refinement while the patch load
   c.point = Vector3d(L / 2, L / 2, L);
   c.impulse = Vector3d(0, 0, -2.0);
   in.contacts = {c};
-  in.contact_time = 1e-4;  // fixed, so that only the distribution changes
+  in.contact_time = 1e-4;      // fixed, so that only the distribution changes
   in.patch_radius = 0.25 * L;  // covers several nodes on the two finest meshes (29 and 45)
   double patch[3], point[3];
   const int res[3] = {8, 12, 16};
@@ -176,8 +176,8 @@ TEST_CASE("point load energy keeps growing under refinement while the patch load
       const double E = strain_energy(body.value(), sol.value())->total;
       (d == LoadDistribution::Point ? point : patch)[k] = E;
     }
-    std::printf("refinement %2d^3 cubes (%6d tets): patch energy %.6e J, point energy %.6e J\n", res[k], 6 * res[k] * res[k] * res[k],
-                patch[k], point[k]);
+    std::printf("refinement %2d^3 cubes (%6d tets): patch energy %.6e J, point energy %.6e J\n", res[k], 6 * res[k] * res[k] * res[k], patch[k],
+                point[k]);
   }
   const double patch_change = std::abs(patch[2] - patch[1]) / patch[2];
   std::printf("patch change between the two finest: %.2f%%; point growth %.2fx, %.2fx\n", 100 * patch_change, point[1] / point[0],

@@ -147,8 +147,8 @@ TEST_CASE("corotational: a rigidly rotated body has zero force and energy - line
   for (int i = 0; i < mesh.num_nodes(); ++i) x.row(i) = (Q * mesh.nodes.row(i).transpose() + Vector3d(3, -2, 1)).transpose();
   const NodalMatrix<double> f_lin = forces_at(body.value(), x, false), f_cor = forces_at(body.value(), x, true);
   const double E_lin = energy_at(body.value(), x, false), E_cor = energy_at(body.value(), x, true);
-  std::printf("rigid rotation of 34 deg: linear energy %.6e J, max force %.6e N; corotational %.3e J, %.3e N\n", E_lin,
-              f_lin.cwiseAbs().maxCoeff(), E_cor, f_cor.cwiseAbs().maxCoeff());
+  std::printf("rigid rotation of 34 deg: linear energy %.6e J, max force %.6e N; corotational %.3e J, %.3e N\n", E_lin, f_lin.cwiseAbs().maxCoeff(),
+              E_cor, f_cor.cwiseAbs().maxCoeff());
   CHECK(f_cor.cwiseAbs().maxCoeff() <= 1e-12 * f_lin.cwiseAbs().maxCoeff());
   CHECK(std::abs(E_cor) <= 1e-20 * E_lin);
   // The linear artifact: a rigid motion costs energy of the order E (1 - cos θ)^2 V.
@@ -179,8 +179,8 @@ TEST_CASE("corotational: the same impact on a rotated body gives the same energy
   CHECK(b->converged);
   const double Ea = strain_energy(body.value(), a.value())->total, Eb = strain_energy(body.value(), b.value())->total;
   const double umax = a->displacements.cwiseAbs().maxCoeff();
-  std::printf("corotational: E = %.12e J (rest frame, %d it), %.12e J (rotated 109 deg, %d it), rel diff %.2e; max |u| %.3e m\n", Ea,
-              a->iterations, Eb, b->iterations, std::abs(Ea - Eb) / Ea, umax);
+  std::printf("corotational: E = %.12e J (rest frame, %d it), %.12e J (rotated 109 deg, %d it), rel diff %.2e; max |u| %.3e m\n", Ea, a->iterations,
+              Eb, b->iterations, std::abs(Ea - Eb) / Ea, umax);
   CHECK(std::abs(Ea - Eb) <= 1e-9 * Ea);
   // The deformed shape is the rotated one.
   const Vector3d c = body->mass.center;
@@ -207,8 +207,8 @@ TEST_CASE("corotational: the same impact on a rotated body gives the same energy
     const Vector3d xb = mesh.nodes.row(i).transpose() + lb->displacements.row(i).transpose();
     linear_shape_err = std::max(linear_shape_err, (xb - c - Q * (xa - c)).norm());
   }
-  std::printf("linear: E = %.6e J (rest frame), %.6e J (rotated): ratio %.3e; deformed shape off by %.3e m (body size %.2f m)\n", La,
-              Lb, Lb / La, linear_shape_err, body->size);
+  std::printf("linear: E = %.6e J (rest frame), %.6e J (rotated): ratio %.3e; deformed shape off by %.3e m (body size %.2f m)\n", La, Lb, Lb / La,
+              linear_shape_err, body->size);
   CHECK(std::abs(La - Ea) <= 0.05 * Ea);  // in the rest frame, at these strains, linear is close
   // The artifact: the statically determinate support lets the linear model absorb the rotation
   // as an infinitesimal rigid motion (no linear strain), so the body is grossly distorted and it
@@ -377,8 +377,8 @@ TEST_CASE("corotational non-convergence is reported, not hidden", "[fem][corotat
   s.inner = CorotationalInnerSolve::Refactorize;
   Result<ImpactSolution<double>> more = solve_impact(body.value(), load, s);
   REQUIRE(more.ok());
-  std::printf("large-rotation cantilever: %d fixed-point iterations (refactorized), residual %.2e, tip deflection %.3f m\n",
-              more->iterations, more->residual, -more->displacements.col(2).minCoeff());
+  std::printf("large-rotation cantilever: %d fixed-point iterations (refactorized), residual %.2e, tip deflection %.3f m\n", more->iterations,
+              more->residual, -more->displacements.col(2).minCoeff());
   CHECK(more->converged);
   CHECK(more->residual < 1e-6);
 }

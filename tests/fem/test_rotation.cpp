@@ -52,9 +52,9 @@ TEST_CASE("polar_rotation is a proper rotation for inverted, flat and singular F
   CHECK((S - S.transpose()).norm() < 1e-12);
   CHECK(S.determinant() < 0);
   // Flat (det F = 0), rank one, zero.
-  for (const Matrix3d& F : {Matrix3d(R * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal()),
-                            Matrix3d(Eigen::Vector3d(1, 2, 3) * Eigen::RowVector3d(0.5, -1, 2)), Matrix3d(Matrix3d::Zero()),
-                            Matrix3d(R * Eigen::Vector3d(1.0, 1e-9, 1e-12).asDiagonal())}) {
+  for (const Matrix3d& F :
+       {Matrix3d(R * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal()), Matrix3d(Eigen::Vector3d(1, 2, 3) * Eigen::RowVector3d(0.5, -1, 2)),
+        Matrix3d(Matrix3d::Zero()), Matrix3d(R * Eigen::Vector3d(1.0, 1e-9, 1e-12).asDiagonal())}) {
     const PolarRotation<double> q = polar_rotation(F);
     CHECK(is_rotation(q.rotation));
     CHECK(q.rotation.allFinite());

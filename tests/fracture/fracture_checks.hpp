@@ -70,7 +70,8 @@ inline void check_fracture_invariants(const fracture::TetMesh<double>& body, dou
   const double p_scale = std::max(p0.norm(), 1e-300), l_scale = std::max(l0.norm(), 1e-300);
   CHECK((momentum - p0).norm() <= 1e-9 * p_scale);
   CHECK((angular - l0).norm() <= 1e-9 * l_scale);
-  const double ke0 = 0.5 * parent.mass * motion.linear_velocity.squaredNorm() + 0.5 * motion.angular_velocity.dot(parent.inertia * motion.angular_velocity);
+  const double ke0 =
+      0.5 * parent.mass * motion.linear_velocity.squaredNorm() + 0.5 * motion.angular_velocity.dot(parent.inertia * motion.angular_velocity);
   const double released = r.strain_energy - r.fracture_energy;
   // The energy ledger: the pieces gain exactly what the result says, the rest of E_S - E_F is
   // dissipated, and no speed exceeds the elastic bound plus the common momentum correction.

@@ -135,8 +135,7 @@ TEST_CASE("break_body gives the same result whatever executor computes the shape
     REQUIRE(pooled->shapes.size() == alone->shapes.size());
     for (size_t i = 0; i < pooled->shapes.size(); ++i) {
       REQUIRE(pooled->shapes[i].hulls.size() == alone->shapes[i].hulls.size());
-      for (size_t k = 0; k < pooled->shapes[i].hulls.size(); ++k)
-        CHECK(pooled->shapes[i].hulls[k].vertices == alone->shapes[i].hulls[k].vertices);
+      for (size_t k = 0; k < pooled->shapes[i].hulls.size(); ++k) CHECK(pooled->shapes[i].hulls[k].vertices == alone->shapes[i].hulls[k].vertices);
     }
   }
 }

@@ -20,7 +20,8 @@ TEST_CASE("Tets of one owner joined only by an edge or a vertex are separate pie
   }
   REQUIRE(mesh.update_topology() == 0);
   const std::vector<int> owner(9, 0);
-  auto set = fracture::build_pieces(mesh, owner, [](int) { return Vec3::Zero(); }, fracture::PieceSettings{});
+  auto set = fracture::build_pieces(
+      mesh, owner, [](int) { return Vec3::Zero(); }, fracture::PieceSettings{});
   REQUIRE(set.pieces.size() == 3);
   for (const auto& piece : set.pieces) {
     CHECK(piece.mesh.num_tets() == 1);
@@ -65,13 +66,12 @@ TEST_CASE("Bisector cut points far outside a face are clamped inside it, and eve
   // were not closed (one enclosed 0.28 of its 0.59 m^3).
   fracture::TetMesh<double> mesh;
   mesh.nodes.resize(12, 3);
-  mesh.nodes << 0.0062374708210395768, -0.13806706649094846, -0.036703066084289505, 1.1266759188545055, 0.12667591879040277,
-      -0.14864284119921736, -0.14864284119921736, 0.85135715880078267, -0.14864284119921736, 0.85135715880078267, 0.85135715880078267,
-      -0.14864284119921736, -0.14864284119921736, 1.8513571588007827, -0.14864284119921736, 0.85135715880078267, 1.8513613598316672,
-      0.12667591885450544, 0.12667591885450544, 0.12667591885450544, 1.1266759188545055, 1.1266759188545055, 0.12667591885450544,
-      1.1266759188545055, 0.12667591885450544, 1.1266759188545055, 1.1266759188545055, 1.1265845498407854, 1.0693984719352994,
-      0.82510478623830108, -0.17672576465563397, 1.9824951087565577, 1.1853249619894834, 0.95352067809016838, 2.0513471208093703,
-      1.1867145662749627;
+  mesh.nodes << 0.0062374708210395768, -0.13806706649094846, -0.036703066084289505, 1.1266759188545055, 0.12667591879040277, -0.14864284119921736,
+      -0.14864284119921736, 0.85135715880078267, -0.14864284119921736, 0.85135715880078267, 0.85135715880078267, -0.14864284119921736,
+      -0.14864284119921736, 1.8513571588007827, -0.14864284119921736, 0.85135715880078267, 1.8513613598316672, 0.12667591885450544,
+      0.12667591885450544, 0.12667591885450544, 1.1266759188545055, 1.1266759188545055, 0.12667591885450544, 1.1266759188545055, 0.12667591885450544,
+      1.1266759188545055, 1.1266759188545055, 1.1265845498407854, 1.0693984719352994, 0.82510478623830108, -0.17672576465563397, 1.9824951087565577,
+      1.1853249619894834, 0.95352067809016838, 2.0513471208093703, 1.1867145662749627;
   mesh.tets.resize(12, 4);
   mesh.tets << 0, 1, 3, 9, 0, 7, 1, 9, 0, 3, 2, 9, 0, 2, 8, 9, 0, 6, 7, 9, 0, 8, 6, 9, 2, 3, 5, 11, 2, 9, 3, 11, 2, 5, 4, 11, 2, 4, 10, 11, 2, 8, 9,
       11, 2, 10, 8, 11;
@@ -83,14 +83,15 @@ TEST_CASE("Bisector cut points far outside a face are clamped inside it, and eve
                          {0.77910213658568805, 2.4892299582694335, 1.4537860477697921}};
   double body = 0;
   for (int t = 0; t < mesh.num_tets(); ++t)
-    body += fracture::tet_signed_volume<double>(mesh.nodes.row(mesh.tets(t, 0)), mesh.nodes.row(mesh.tets(t, 1)),
-                                                mesh.nodes.row(mesh.tets(t, 2)), mesh.nodes.row(mesh.tets(t, 3)));
+    body += fracture::tet_signed_volume<double>(mesh.nodes.row(mesh.tets(t, 0)), mesh.nodes.row(mesh.tets(t, 1)), mesh.nodes.row(mesh.tets(t, 2)),
+                                                mesh.nodes.row(mesh.tets(t, 3)));
   fracture::PieceSettings settings;
   settings.split.placement = fracture::CutPlacement::Bisector;
   settings.split.clamp = 0.1;
   const double min_volume = GENERATE(0.0, 0.023245365433065362);  // the finding merged one piece
   settings.min_volume = min_volume;
-  const auto set = fracture::build_pieces(mesh, owner, [&](int o) { return points[o]; }, settings);
+  const auto set = fracture::build_pieces(
+      mesh, owner, [&](int o) { return points[o]; }, settings);
   REQUIRE(set.pieces.size() >= 3);
   double total = 0;
   for (const auto& piece : set.pieces) {
@@ -104,8 +105,7 @@ TEST_CASE("Bisector cut points far outside a face are clamped inside it, and eve
     // Every sub-tet keeps a volume of the order of clamp^3 of its parent (the smallest here is 0.02 m^3).
     for (int t = 0; t < piece.mesh.num_tets(); ++t)
       CHECK(fracture::tet_signed_volume<double>(piece.mesh.nodes.row(piece.mesh.tets(t, 0)), piece.mesh.nodes.row(piece.mesh.tets(t, 1)),
-                                                piece.mesh.nodes.row(piece.mesh.tets(t, 2)), piece.mesh.nodes.row(piece.mesh.tets(t, 3))) >
-            1e-8);
+                                                piece.mesh.nodes.row(piece.mesh.tets(t, 2)), piece.mesh.nodes.row(piece.mesh.tets(t, 3))) > 1e-8);
     total += piece.volume;
   }
   CHECK(total == Approx(body).epsilon(1e-12));

@@ -2,7 +2,6 @@
 // closed pieces, determinism, budgets and the trends with energy and toughness.
 #include <catch2/catch.hpp>
 
-
 #include "fracture/fracture_body.hpp"
 #include "fracture_checks.hpp"
 #include "fracture/mesh/isosurface_stuffing.hpp"
@@ -150,8 +149,10 @@ TEST_CASE("A scratch reused across bodies, sizes and settings gives the pieces a
     fracture::CutPlacement cut;
     double min_fraction;  // large enough in some events to merge pieces
   };
-  const Event events[] = {{&large, 400.0, fracture::CutPlacement::Midpoint, 1e-4}, {&small, 40.0, fracture::CutPlacement::Bisector, 0.02},
-                          {&large, 40.0, fracture::CutPlacement::Bisector, 0.05}, {&small, 400.0, fracture::CutPlacement::Midpoint, 1e-4},
+  const Event events[] = {{&large, 400.0, fracture::CutPlacement::Midpoint, 1e-4},
+                          {&small, 40.0, fracture::CutPlacement::Bisector, 0.02},
+                          {&large, 40.0, fracture::CutPlacement::Bisector, 0.05},
+                          {&small, 400.0, fracture::CutPlacement::Midpoint, 1e-4},
                           {&large, 400.0, fracture::CutPlacement::Midpoint, 0.05}};
   fracture::FractureScratch<double> scratch;
   int merged = 0;

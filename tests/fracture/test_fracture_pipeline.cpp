@@ -67,15 +67,15 @@ TEST_CASE("Fractures of spot and fandisk conserve volume, momentum and energy, w
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     fracture::FractureSettings settings;
     settings.seed = seed;
-    settings.toughness = 1.0;  // weak enough that these impacts give tens of pieces
+    settings.toughness = 1.0;       // weak enough that these impacts give tens of pieces
     settings.tensile_strength = 0;  // the energy alone decides
     fracture::RigidMotion<double> motion;
     motion.center = body.mass.center;
     motion.linear_velocity = -direction.normalized() * 2.0;  // rebounding
     motion.angular_velocity = Vec3(0.3, -0.1, 0.2);
     const fracture::FractureResult<double> result = impact(body, direction, 8.0, settings, motion);
-    INFO(name << " seed " << seed << ": " << result.pieces.size() << " pieces, E_S " << result.strain_energy << " J, E_F "
-              << result.fracture_energy << " J");
+    INFO(name << " seed " << seed << ": " << result.pieces.size() << " pieces, E_S " << result.strain_energy << " J, E_F " << result.fracture_energy
+              << " J");
     const double min_volume = settings.min_piece_volume_fraction * body.mass.volume;
     fracture_test::check_fracture_invariants(body.mesh, glass.density, motion, result, min_volume);
   }
@@ -90,7 +90,8 @@ TEST_CASE("A gentle touch does not break spot - a harder one gives more pieces",
       settings.seed = seed;
       settings.tensile_strength = 0;  // the energy criterion alone
       const fracture::FractureResult<double> r = impact(body, Vec3(0, 0, -1), speed, settings);
-      UNSCOPED_INFO(speed << " m/s seed " << seed << ": E_S " << r.strain_energy << " J, " << r.points << " points, " << r.pieces.size() << " pieces");
+      UNSCOPED_INFO(speed << " m/s seed " << seed << ": E_S " << r.strain_energy << " J, " << r.points << " points, " << r.pieces.size()
+                          << " pieces");
       sum += r.fractured ? static_cast<double>(r.pieces.size()) : 1.0;
     }
     return sum / 4;

@@ -30,8 +30,7 @@ class TempDir {
   TempDir() {
     static std::atomic<int> counter{0};
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = std::filesystem::temp_directory_path() /
-            ("fracture_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
+    path_ = std::filesystem::temp_directory_path() / ("fracture_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -72,8 +71,7 @@ inline fracture::TetMesh<double> kuhn_grid(int n, double jitter = 0.03) {
     for (int j = 0; j < s; ++j)
       for (int i = 0; i < s; ++i) {
         const int v = id(i, j, k);
-        m.nodes.row(v) << i + jitter * std::sin(1.7 * v + 0.3), j + jitter * std::sin(2.3 * v + 1.1),
-            k + jitter * std::sin(3.1 * v + 2.9);
+        m.nodes.row(v) << i + jitter * std::sin(1.7 * v + 0.3), j + jitter * std::sin(2.3 * v + 1.1), k + jitter * std::sin(3.1 * v + 2.9);
       }
   const int paths[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
   m.tets.resize(6 * n * n * n, 4);
@@ -85,8 +83,8 @@ inline fracture::TetMesh<double> kuhn_grid(int n, double jitter = 0.03) {
           auto corner = [&](int bits) { return id(i + (bits & 1), j + ((bits >> 1) & 1), k + ((bits >> 2) & 1)); };
           const int a = p[0], b = a | p[1];
           m.tets.row(t) << corner(0), corner(a), corner(b), corner(7);
-          const Eigen::Vector3d p0 = m.nodes.row(m.tets(t, 0)), p1 = m.nodes.row(m.tets(t, 1)),
-                                p2 = m.nodes.row(m.tets(t, 2)), p3 = m.nodes.row(m.tets(t, 3));
+          const Eigen::Vector3d p0 = m.nodes.row(m.tets(t, 0)), p1 = m.nodes.row(m.tets(t, 1)), p2 = m.nodes.row(m.tets(t, 2)),
+                                p3 = m.nodes.row(m.tets(t, 3));
           if (fracture::tet_signed_volume(p0, p1, p2, p3) < 0) std::swap(m.tets(t, 1), m.tets(t, 2));
           ++t;
         }

@@ -96,8 +96,7 @@ TEST_CASE("A triangle soup with one flipped triangle is inconsistently oriented"
   auto p = prepare_closed_surface(s, "flipped.obj");
   REQUIRE(!p.ok());
   CHECK(p.error().code == ErrorCode::NonManifold);
-  CHECK_THAT(p.error().message, Catch::Contains("flipped.obj") && Catch::Contains("inconsistently oriented") &&
-                                    Catch::Contains("3 edge(s)"));
+  CHECK_THAT(p.error().message, Catch::Contains("flipped.obj") && Catch::Contains("inconsistently oriented") && Catch::Contains("3 edge(s)"));
 }
 
 TEST_CASE("An edge shared by three triangles is non-manifold", "[mesh][surface]") {
@@ -124,7 +123,7 @@ TEST_CASE("A doubly covered square is closed but flat", "[mesh][surface]") {
   m.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
   m.faces.resize(4, 3);
   m.faces << 0, 1, 2, 0, 2, 3,  // up, diagonal (0, 2)
-      0, 3, 1, 1, 3, 2;          // down, diagonal (1, 3): no edge has more than two faces
+      0, 3, 1, 1, 3, 2;         // down, diagonal (1, 3): no edge has more than two faces
   const SurfaceReport r = check_surface(m);
   CHECK(r.boundary_edges == 0);
   CHECK(r.non_manifold_edges == 0);
@@ -163,7 +162,7 @@ TEST_CASE("Bad vertices and indices are fatal - degenerate faces are counted", "
   SECTION("collapsed and zero-area faces, an unreferenced vertex") {
     TriMesh<double> m = box;
     m.vertices.conservativeResize(10, 3);
-    m.vertices.row(8) << 7, 7, 7;  // unused
+    m.vertices.row(8) << 7, 7, 7;           // unused
     m.vertices.row(9) = m.vertices.row(3);  // duplicate of 3
     m.faces.conservativeResize(14, 3);
     m.faces.row(12) << 0, 0, 5;  // collapsed
@@ -233,8 +232,7 @@ TEST_CASE("Real open surfaces: bunny and teapot", "[mesh][surface][data]") {
     auto p = prepare_closed_surface(bunny, dir + "/stanford-bunny.obj");
     REQUIRE(!p.ok());
     CHECK(p.error().code == ErrorCode::OpenSurface);
-    CHECK_THAT(p.error().message,
-               Catch::Contains("stanford-bunny.obj' is open: 223 boundary edges (holes)"));
+    CHECK_THAT(p.error().message, Catch::Contains("stanford-bunny.obj' is open: 223 boundary edges (holes)"));
   }
   SECTION("teapot.obj: 1036 boundary edges as stored, 160 after welding its seams") {
     const TriMesh<double> teapot = load(dir + "/teapot.obj");
@@ -246,8 +244,7 @@ TEST_CASE("Real open surfaces: bunny and teapot", "[mesh][surface][data]") {
     auto p = prepare_closed_surface(teapot, dir + "/teapot.obj");
     REQUIRE(!p.ok());
     CHECK(p.error().code == ErrorCode::OpenSurface);
-    CHECK_THAT(p.error().message, Catch::Contains("teapot.obj' is open: 160 boundary edges") &&
-                                      Catch::Contains("1036 before"));
+    CHECK_THAT(p.error().message, Catch::Contains("teapot.obj' is open: 160 boundary edges") && Catch::Contains("1036 before"));
   }
 }
 
@@ -264,9 +261,7 @@ TEST_CASE("Real closed surfaces: spot and fandisk", "[mesh][surface][data]") {
     CHECK(r.non_finite_vertices == 0);
     CHECK(r.volume > 0);
     // Genus 0: V - E + F = 2, with E = 3F/2 on a closed surface.
-    CHECK(m.num_vertices() - r.unreferenced_vertices - r.duplicate_vertices - 3 * m.num_faces() / 2 +
-              m.num_faces() ==
-          2);
+    CHECK(m.num_vertices() - r.unreferenced_vertices - r.duplicate_vertices - 3 * m.num_faces() / 2 + m.num_faces() == 2);
     auto p = prepare_closed_surface(m, name);
     REQUIRE(p.ok());
     CHECK(check_surface(*p).volume == Approx(r.volume));

@@ -318,19 +318,17 @@ TEST_CASE("read_gmsh errors name the file", "[mesh][io][gmsh]") {
     expect_gmsh_error(dir.write("text.msh", "hello\n"), ErrorCode::ParseError, "line 1: not a Gmsh file");
   }
   SECTION("unsupported versions and encodings") {
-    expect_gmsh_error(dir.write("bin.msh", "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n"),
-                 ErrorCode::UnsupportedFormat, "binary");
-    expect_gmsh_error(dir.write("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n"), ErrorCode::UnsupportedFormat,
-                 "MSH version 4 is not supported");
+    expect_gmsh_error(dir.write("bin.msh", "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n"), ErrorCode::UnsupportedFormat, "binary");
+    expect_gmsh_error(dir.write("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n"), ErrorCode::UnsupportedFormat, "MSH version 4 is not supported");
     expect_gmsh_error(dir.write("v1.msh", "$NOD\n1\n1 0 0 0\n$ENDNOD\n"), ErrorCode::UnsupportedFormat, "MSH 1.0");
   }
   SECTION("elements other than linear tets") {
     expect_gmsh_error(dir.write("tet10_22.msh", h22 + nodes22 + "$Elements\n1\n1 11 2 0 1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
-                 ErrorCode::UnsupportedFormat, "line 13: element type 11 (10-node second-order tetrahedron)");
+                      ErrorCode::UnsupportedFormat, "line 13: element type 11 (10-node second-order tetrahedron)");
     expect_gmsh_error(dir.write("tet10_41.msh", h41 + nodes41 + "$Elements\n1 1 1 1\n3 1 11 1\n1 1 2 3 4 1 2 3 4 1 2\n$EndElements\n"),
-                 ErrorCode::UnsupportedFormat, "second-order tetrahedron");
-    expect_gmsh_error(dir.write("hex.msh", h22 + nodes22 + "$Elements\n1\n1 5 2 0 1 1 2 3 4 1 2 3 4\n$EndElements\n"),
-                 ErrorCode::UnsupportedFormat, "8-node hexahedron");
+                      ErrorCode::UnsupportedFormat, "second-order tetrahedron");
+    expect_gmsh_error(dir.write("hex.msh", h22 + nodes22 + "$Elements\n1\n1 5 2 0 1 1 2 3 4 1 2 3 4\n$EndElements\n"), ErrorCode::UnsupportedFormat,
+                      "8-node hexahedron");
   }
   SECTION("truncated files") {
     const TetMesh<double> grid = fracture_test::kuhn_grid(2);
@@ -346,28 +344,28 @@ TEST_CASE("read_gmsh errors name the file", "[mesh][io][gmsh]") {
       expect_gmsh_error(dir.write("noelem.msh", text.substr(0, nodes_end)), ErrorCode::TruncatedFile, "no $Elements");
     }
     expect_gmsh_error(dir.write("early.msh", h22 + "$Nodes\n5\n1 0 0 0\n$EndNodes\n" + tet22), ErrorCode::TruncatedFile,
-                 "announces 5 nodes but $EndNodes comes after 1");
+                      "announces 5 nodes but $EndNodes comes after 1");
     expect_gmsh_error(dir.write("huge.msh", h22 + "$Nodes\n1000000000\n1 0 0 0\n$EndNodes\n"), ErrorCode::TruncatedFile,
-                 "announces 1000000000 nodes but only");
+                      "announces 1000000000 nodes but only");
     expect_gmsh_error(dir.write("open.msh", h22 + nodes22 + tet22 + "$Comments\nabc\n"), ErrorCode::TruncatedFile,
-                 "section $Comments opened on line 15 is not closed");
+                      "section $Comments opened on line 15 is not closed");
   }
   SECTION("parse errors give the line") {
-    expect_gmsh_error(dir.write("coord.msh", h22 + "$Nodes\n2\n1 0 0 0\n2 1 zero 0\n$EndNodes\n" + tet22),
-                 ErrorCode::ParseError, "line 7: cannot parse coordinate 'zero'");
+    expect_gmsh_error(dir.write("coord.msh", h22 + "$Nodes\n2\n1 0 0 0\n2 1 zero 0\n$EndNodes\n" + tet22), ErrorCode::ParseError,
+                      "line 7: cannot parse coordinate 'zero'");
     expect_gmsh_error(dir.write("extra.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 4\n2 4 2 0 1 1 2 3 4\n$EndElements\n"),
-                 ErrorCode::ParseError, "line 14: expected $EndElements");
+                      ErrorCode::ParseError, "line 14: expected $EndElements");
     expect_gmsh_error(dir.write("dup.msh", h22 + "$Nodes\n2\n1 0 0 0\n1 1 0 0\n$EndNodes\n" + tet22), ErrorCode::ParseError,
-                 "line 7: node tag 1 appears twice");
+                      "line 7: node tag 1 appears twice");
   }
   SECTION("invalid meshes") {
-    expect_gmsh_error(dir.write("tag.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 8\n$EndElements\n"),
-                 ErrorCode::IndexOutOfRange, "line 13: tetrahedron references node 8, which is not in $Nodes");
+    expect_gmsh_error(dir.write("tag.msh", h22 + nodes22 + "$Elements\n1\n1 4 2 0 1 1 2 3 8\n$EndElements\n"), ErrorCode::IndexOutOfRange,
+                      "line 13: tetrahedron references node 8, which is not in $Nodes");
     expect_gmsh_error(dir.write("nan.msh", h41 + "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\nnan 1 0\n0 0 1\n$EndNodes\n" +
-                                          "$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n"),
-                 ErrorCode::NonFiniteValue, "first: node 2");
-    expect_gmsh_error(dir.write("notets.msh", h22 + nodes22 + "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n"),
-                 ErrorCode::EmptyFile, "contains no tetrahedra");
+                                               "$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n"),
+                      ErrorCode::NonFiniteValue, "first: node 2");
+    expect_gmsh_error(dir.write("notets.msh", h22 + nodes22 + "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n"), ErrorCode::EmptyFile,
+                      "contains no tetrahedra");
   }
 }
 

@@ -90,8 +90,7 @@ TEST_CASE("A hand-written OBJ with polygons, comments, slashes and relative indi
   // The triangles tile the polygons: areas add up, all counter-clockwise (+z).
   double square = 0, pentagon = 0;
   for (int f = 0; f < r->num_faces(); ++f) {
-    const Eigen::Vector3d a = r->vertices.row(r->faces(f, 0)), b = r->vertices.row(r->faces(f, 1)),
-                          c = r->vertices.row(r->faces(f, 2));
+    const Eigen::Vector3d a = r->vertices.row(r->faces(f, 0)), b = r->vertices.row(r->faces(f, 1)), c = r->vertices.row(r->faces(f, 2));
     const double z = 0.5 * (b - a).cross(c - a).z();
     CHECK(z > 0);
     (f < 2 ? square : pentagon) += z;
@@ -115,8 +114,7 @@ TEST_CASE("read_obj errors name the file and the line", "[mesh][io][obj]") {
   expect(dir.write("nofaces.obj", tri), ErrorCode::EmptyFile, "no faces");
   expect(dir.write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue, "first on line 3");
   expect(dir.write("inf.obj", "v 0 0 0\nv 1 -inf 0\nv 0 1 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue, "line 2");
-  expect(dir.write("overflow.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue,
-         "overflow float");
+  expect(dir.write("overflow.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue, "overflow float");
   expect(dir.write("range.obj", tri + "f 1 2 3\nf 1 2 4\nf 1 2 3 9\n"), ErrorCode::IndexOutOfRange,
          "2 face vertex reference(s) outside the 3 vertices; first on line 5 (index 4)");
   expect(dir.write("relative.obj", tri + "f -1 -2 -4\n"), ErrorCode::IndexOutOfRange, "line 4 (index -4)");

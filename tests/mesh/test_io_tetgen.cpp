@@ -100,40 +100,36 @@ TEST_CASE("read_tetgen errors name the file", "[mesh][io][tetgen]") {
   }
   SECTION("truncated files") {
     expect_tetgen_error(pair("cut", nodes.substr(0, nodes.size() - 8), eles), ErrorCode::TruncatedFile,
-                 "cut.node' is truncated: it announces 5 points but ends after 4");
-    expect_tetgen_error(pair("cut2", nodes, "2 4 0\n1 1 2 3 4\n"), ErrorCode::TruncatedFile,
-                 "announces 2 tetrahedra but ends after 1");
+                        "cut.node' is truncated: it announces 5 points but ends after 4");
+    expect_tetgen_error(pair("cut2", nodes, "2 4 0\n1 1 2 3 4\n"), ErrorCode::TruncatedFile, "announces 2 tetrahedra but ends after 1");
     // A corrupt header cannot make the reader allocate: the count is checked against the size.
     expect_tetgen_error(pair("huge", "1000000000000 3 0 0\n1 0 0 0\n", eles), ErrorCode::ParseError, "invalid number of points");
     expect_tetgen_error(pair("big", "100000000 3 0 0\n1 0 0 0\n", eles), ErrorCode::TruncatedFile, "only");
   }
   SECTION("parse errors give the line") {
     expect_tetgen_error(pair("bad", "3 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 one 0\n", eles), ErrorCode::ParseError,
-                 "bad.node' line 4: cannot parse coordinate 'one'");
+                        "bad.node' line 4: cannot parse coordinate 'one'");
     expect_tetgen_error(pair("short", "1 3 2 0\n1 0 0 0 1\n", eles), ErrorCode::ParseError, "line 2: expected 6 values, found 5");
     expect_tetgen_error(pair("gap", "3 3 0 0\n1 0 0 0\n3 1 0 0\n", eles), ErrorCode::ParseError, "line 3: point number 3");
     expect_tetgen_error(pair("base", "1 3 0 0\n7 0 0 0\n", eles), ErrorCode::ParseError, "numbered from 0 or 1");
   }
   SECTION("unsupported content") {
-    expect_tetgen_error(pair("quad", nodes, "1 10 0\n1 1 2 3 4 5 1 2 3 4 5\n"), ErrorCode::UnsupportedFormat,
-                 "10-node tetrahedra (second order)");
+    expect_tetgen_error(pair("quad", nodes, "1 10 0\n1 1 2 3 4 5 1 2 3 4 5\n"), ErrorCode::UnsupportedFormat, "10-node tetrahedra (second order)");
     expect_tetgen_error(pair("flat", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n", eles), ErrorCode::UnsupportedFormat, "dimension 2");
   }
   SECTION("invalid meshes, reported by make_tet_mesh with the file name") {
-    expect_tetgen_error(pair("nan", "5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 nan 0\n4 0 0 1\n5 1 1 1\n", eles),
-                 ErrorCode::NonFiniteValue, "nan.node/.ele': 1 node(s) with NaN");
-    expect_tetgen_error(pair("range", nodes, "2 4 0\n1 1 2 3 4\n2 2 3 4 6\n"), ErrorCode::IndexOutOfRange,
-                 "first: tet 1 references node 5");
-    expect_tetgen_error(pair("range0", nodes, "2 4 0\n1 0 2 3 4\n2 2 3 4 5\n"), ErrorCode::IndexOutOfRange,
-                 "first: tet 0 references node -1");
-    expect_tetgen_error(pair("flat", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 1 1 0\n", "1 4 0\n1 1 2 3 4\n"),
-                 ErrorCode::DegenerateElement, "zero volume");
+    expect_tetgen_error(pair("nan", "5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 nan 0\n4 0 0 1\n5 1 1 1\n", eles), ErrorCode::NonFiniteValue,
+                        "nan.node/.ele': 1 node(s) with NaN");
+    expect_tetgen_error(pair("range", nodes, "2 4 0\n1 1 2 3 4\n2 2 3 4 6\n"), ErrorCode::IndexOutOfRange, "first: tet 1 references node 5");
+    expect_tetgen_error(pair("range0", nodes, "2 4 0\n1 0 2 3 4\n2 2 3 4 5\n"), ErrorCode::IndexOutOfRange, "first: tet 0 references node -1");
+    expect_tetgen_error(pair("flat", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 1 1 0\n", "1 4 0\n1 1 2 3 4\n"), ErrorCode::DegenerateElement,
+                        "zero volume");
     // Node 5 of `fan` is above the face (1, 2, 3) like node 4, node 6 below it.
     const std::string fan = "6 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0.2 0.2 1\n5 0.3 0.3 2\n6 0.2 0.2 -1\n";
     expect_tetgen_error(pair("overlap", fan, "2 4 0\n1 1 2 3 4\n2 1 3 2 5\n"), ErrorCode::InvertedElement,
-                 "overlap.node/.ele': tet 1 is inverted and cannot be re-oriented");
+                        "overlap.node/.ele': tet 1 is inverted and cannot be re-oriented");
     expect_tetgen_error(pair("three", fan, "3 4 0\n1 1 2 3 4\n2 1 3 2 6\n3 1 2 3 5\n"), ErrorCode::NonManifold,
-                 "three.node/.ele': 1 face(s) shared by more than two tets");
+                        "three.node/.ele': 1 face(s) shared by more than two tets");
   }
   SECTION("an inverted tet is re-oriented and reported") {
     TetMeshReport report;

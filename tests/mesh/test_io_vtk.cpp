@@ -45,8 +45,7 @@ TEST_CASE("VTK round trip keeps geometry, connectivity and cell/point arrays exa
     id(i) = 1000 + i;
   }
   const std::vector<VtkField> cells = {{"piece", {}, piece}, {"stress", stress, {}}, {"direction", direction, {}}};
-  const std::vector<VtkField> points = {{"temperature", temperature, {}}, {"id", {}, id},
-                                        {"position", grid.nodes, {}}};
+  const std::vector<VtkField> points = {{"temperature", temperature, {}}, {"id", {}, id}, {"position", grid.nodes, {}}};
   const std::string path = dir.file("grid.vtk");
   REQUIRE(write_vtk(path, grid, cells, points).ok());
 
@@ -213,16 +212,16 @@ TEST_CASE("read_vtk errors name the file", "[mesh][io][vtk]") {
     expect_vtk_error(dir.write("text.vtk", "hello\n"), ErrorCode::ParseError, "line 1: not a legacy VTK file");
   }
   SECTION("unsupported content") {
-    expect_vtk_error(dir.write("bin.vtk", "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\n"),
-                 ErrorCode::UnsupportedFormat, "binary VTK");
-    expect_vtk_error(dir.write("poly.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n"),
-                 ErrorCode::UnsupportedFormat, "DATASET POLYDATA");
-    expect_vtk_error(dir.write("v6.vtk", "# vtk DataFile Version 6.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"),
-                 ErrorCode::UnsupportedFormat, "version 6");
-    expect_vtk_error(dir.write("tri.vtk", kHead + kPoints + "CELLS 2 9\n4 0 1 2 3\n3 1 2 3\nCELL_TYPES 2\n10\n5\n"),
-                 ErrorCode::UnsupportedFormat, "cell 1 has 3 nodes");
-    expect_vtk_error(dir.write("quad.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n9\n"),
-                 ErrorCode::UnsupportedFormat, "cell 1 has VTK type 9");
+    expect_vtk_error(dir.write("bin.vtk", "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\n"), ErrorCode::UnsupportedFormat,
+                     "binary VTK");
+    expect_vtk_error(dir.write("poly.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n"), ErrorCode::UnsupportedFormat,
+                     "DATASET POLYDATA");
+    expect_vtk_error(dir.write("v6.vtk", "# vtk DataFile Version 6.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"), ErrorCode::UnsupportedFormat,
+                     "version 6");
+    expect_vtk_error(dir.write("tri.vtk", kHead + kPoints + "CELLS 2 9\n4 0 1 2 3\n3 1 2 3\nCELL_TYPES 2\n10\n5\n"), ErrorCode::UnsupportedFormat,
+                     "cell 1 has 3 nodes");
+    expect_vtk_error(dir.write("quad.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n9\n"), ErrorCode::UnsupportedFormat,
+                     "cell 1 has VTK type 9");
   }
   SECTION("truncated files") {
     const TetMesh<double> grid = fracture_test::kuhn_grid(2);
@@ -231,29 +230,25 @@ TEST_CASE("read_vtk errors name the file", "[mesh][io][vtk]") {
     REQUIRE(write_vtk(full, grid, {{"s", s, {}}}).ok());
     const std::string text = fracture_test::read_all(full);
     expect_vtk_error(dir.write("cut_points.vtk", text.substr(0, text.find("CELLS") - 20)), ErrorCode::TruncatedFile,
-                 "announces 81 point coordinates");
-    expect_vtk_error(dir.write("cut_cells.vtk", text.substr(0, text.find("CELL_TYPES") - 15)), ErrorCode::TruncatedFile,
-                 "announces 48 cells");
-    expect_vtk_error(dir.write("cut_data.vtk", text.substr(0, text.size() - 30)), ErrorCode::TruncatedFile,
-                 "values of 's'");
-    expect_vtk_error(dir.write("no_types.vtk", text.substr(0, text.find("CELL_TYPES"))), ErrorCode::TruncatedFile,
-                 "no CELL_TYPES");
+                     "announces 81 point coordinates");
+    expect_vtk_error(dir.write("cut_cells.vtk", text.substr(0, text.find("CELL_TYPES") - 15)), ErrorCode::TruncatedFile, "announces 48 cells");
+    expect_vtk_error(dir.write("cut_data.vtk", text.substr(0, text.size() - 30)), ErrorCode::TruncatedFile, "values of 's'");
+    expect_vtk_error(dir.write("no_types.vtk", text.substr(0, text.find("CELL_TYPES"))), ErrorCode::TruncatedFile, "no CELL_TYPES");
     expect_vtk_error(dir.write("huge.vtk", kHead + "POINTS 2000000000 double\n0 0 0\n"), ErrorCode::TruncatedFile,
-                 "announces 2000000000 points but only");
+                     "announces 2000000000 points but only");
   }
   SECTION("parse errors give the line") {
     expect_vtk_error(dir.write("coord.vtk", kHead + "POINTS 3 double\n0 0 0\n1 0 0\n0 x 0\n"), ErrorCode::ParseError,
-                 "line 8: cannot parse 'x' in point coordinates");
-    expect_vtk_error(dir.write("keyword.vtk", kHead + kPoints + cells + "BOGUS 3\n"), ErrorCode::ParseError,
-                 "line 17: unknown keyword 'BOGUS'");
+                     "line 8: cannot parse 'x' in point coordinates");
+    expect_vtk_error(dir.write("keyword.vtk", kHead + kPoints + cells + "BOGUS 3\n"), ErrorCode::ParseError, "line 17: unknown keyword 'BOGUS'");
     expect_vtk_error(dir.write("count.vtk", kHead + kPoints + cells + "CELL_DATA 3\nSCALARS a double\nLOOKUP_TABLE default\n1 2 3\n"),
-                 ErrorCode::ParseError, "cell array 'a' has 3 items for 2 cells");
+                     ErrorCode::ParseError, "cell array 'a' has 3 items for 2 cells");
   }
   SECTION("invalid meshes") {
-    expect_vtk_error(dir.write("range.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 5\nCELL_TYPES 2\n10\n10\n"),
-                 ErrorCode::IndexOutOfRange, "first: tet 1 references node 5");
-    expect_vtk_error(dir.write("inf.vtk", kHead + "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 inf\n1 1 1\n" + cells),
-                 ErrorCode::NonFiniteValue, "first: node 3");
+    expect_vtk_error(dir.write("range.vtk", kHead + kPoints + "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 5\nCELL_TYPES 2\n10\n10\n"), ErrorCode::IndexOutOfRange,
+                     "first: tet 1 references node 5");
+    expect_vtk_error(dir.write("inf.vtk", kHead + "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 inf\n1 1 1\n" + cells), ErrorCode::NonFiniteValue,
+                     "first: node 3");
   }
 }
 

@@ -57,8 +57,7 @@ TEST_CASE("make_tet_mesh rejects empty, non-finite, out-of-range and degenerate 
     auto r = make_tet_mesh<double>(n, grid.tets, nullptr, "nan.node");
     REQUIRE(!r.ok());
     CHECK(r.error().code == ErrorCode::NonFiniteValue);
-    CHECK_THAT(r.error().message, Catch::Contains("nan.node") && Catch::Contains("2 node(s)") &&
-                                      Catch::Contains("first: node 3"));
+    CHECK_THAT(r.error().message, Catch::Contains("nan.node") && Catch::Contains("2 node(s)") && Catch::Contains("first: node 3"));
   }
   SECTION("index out of range") {
     Tets t = grid.tets;
@@ -67,8 +66,7 @@ TEST_CASE("make_tet_mesh rejects empty, non-finite, out-of-range and degenerate 
     auto r = make_tet_mesh<double>(grid.nodes, t, nullptr, "range.ele");
     REQUIRE(!r.ok());
     CHECK(r.error().code == ErrorCode::IndexOutOfRange);
-    CHECK_THAT(r.error().message, Catch::Contains("range.ele") && Catch::Contains("2 tet(s)") &&
-                                      Catch::Contains("first: tet 2 references node 8"));
+    CHECK_THAT(r.error().message, Catch::Contains("range.ele") && Catch::Contains("2 tet(s)") && Catch::Contains("first: tet 2 references node 8"));
   }
   SECTION("repeated node") {
     Tets t = grid.tets;
@@ -86,8 +84,7 @@ TEST_CASE("make_tet_mesh rejects empty, non-finite, out-of-range and degenerate 
     auto r = make_tet_mesh<double>(n, t, nullptr, "flat.ele");
     REQUIRE(!r.ok());
     CHECK(r.error().code == ErrorCode::DegenerateElement);
-    CHECK_THAT(r.error().message, Catch::Contains("flat.ele") && Catch::Contains("zero volume") &&
-                                      Catch::Contains("first: tet 0"));
+    CHECK_THAT(r.error().message, Catch::Contains("flat.ele") && Catch::Contains("zero volume") && Catch::Contains("first: tet 0"));
     // A thin but real tet passes.
     n(3, 2) = 1e-6;
     CHECK(make_tet_mesh<double>(n, t).ok());
@@ -147,8 +144,7 @@ TEST_CASE("make_tet_mesh rejects overlapping tets and faces shared by three tets
     auto r = make_tet_mesh<double>(n, t, &report, "folded.ele");
     REQUIRE(!r.ok());
     CHECK(r.error().code == ErrorCode::InvertedElement);
-    CHECK_THAT(r.error().message, Catch::Contains("folded.ele") && Catch::Contains("tet 1 is inverted") &&
-                                      Catch::Contains("cannot be re-oriented"));
+    CHECK_THAT(r.error().message, Catch::Contains("folded.ele") && Catch::Contains("tet 1 is inverted") && Catch::Contains("cannot be re-oriented"));
   }
   SECTION("an inverted tet below the face is re-oriented") {
     Tets t(2, 4);
@@ -168,8 +164,7 @@ TEST_CASE("make_tet_mesh rejects overlapping tets and faces shared by three tets
     auto r = make_tet_mesh<double>(n, t, nullptr, "fin.ele");
     REQUIRE(!r.ok());
     CHECK(r.error().code == ErrorCode::NonManifold);
-    CHECK_THAT(r.error().message, Catch::Contains("fin.ele") && Catch::Contains("1 face(s)") &&
-                                      Catch::Contains("(0, 1, 2) shared by tets 0, 1, 2"));
+    CHECK_THAT(r.error().message, Catch::Contains("fin.ele") && Catch::Contains("1 face(s)") && Catch::Contains("(0, 1, 2) shared by tets 0, 1, 2"));
   }
 }
 

@@ -71,13 +71,12 @@ TEST_CASE("Dihedral angles stay inside the isosurface-stuffing bounds on random 
     const int shape = trial % 3;
     auto phi = [&](const Vec3& x) {
       const Vec3 d = x - c;
-      if (shape == 0) return d.norm() - r;                                                      // sphere
-      if (shape == 1) return std::hypot(std::hypot(d.x(), d.y()) - r, d.z()) - 0.35 * r;       // torus
-      return box_distance(x, c - half, c + half);                                               // box, sharp
+      if (shape == 0) return d.norm() - r;                                                // sphere
+      if (shape == 1) return std::hypot(std::hypot(d.x(), d.y()) - r, d.z()) - 0.35 * r;  // torus
+      return box_distance(x, c - half, c + half);                                         // box, sharp
     };
     const double h = r * (0.1 + 0.25 * U(rng));
-    const auto lattice = lattice_around(c - Vec3::Constant(1.4 * r), c + Vec3::Constant(1.4 * r), h,
-                                        Vec3(U(rng), U(rng), U(rng)));
+    const auto lattice = lattice_around(c - Vec3::Constant(1.4 * r), c + Vec3::Constant(1.4 * r), h, Vec3(U(rng), U(rng), U(rng)));
     fracture::StuffingStats stats;
     const auto mesh = fracture::isosurface_stuffing(lattice, phi, {}, &stats);
     REQUIRE(mesh.num_tets() > 0);

@@ -45,8 +45,7 @@ TEST_CASE("Topology of a Kuhn cube: 12 boundary triangles, outward, closed", "[m
   // Divergence theorem on the boundary gives the volume only if every face is outward.
   double volume = 0;
   for (int b = 0; b < m.boundary_faces.rows(); ++b) {
-    const Eigen::Vector3d a = m.nodes.row(m.boundary_faces(b, 0)), c = m.nodes.row(m.boundary_faces(b, 1)),
-                          d = m.nodes.row(m.boundary_faces(b, 2));
+    const Eigen::Vector3d a = m.nodes.row(m.boundary_faces(b, 0)), c = m.nodes.row(m.boundary_faces(b, 1)), d = m.nodes.row(m.boundary_faces(b, 2));
     volume += a.dot(c.cross(d)) / 6.0;
   }
   CHECK(volume == Approx(1.0).epsilon(1e-14));

@@ -38,9 +38,8 @@ TEST_CASE("spot and fandisk at about 10k tets meet the quality targets", "[mesh]
   fracture::TetrahedralizeReport report;
   auto mesh = fracture::tetrahedralize(surface, settings, &report, name);
   REQUIRE(mesh.ok());
-  INFO(name << ": " << mesh->num_tets() << " tets, cell " << report.cell_size << " m, dihedral "
-            << report.quality.min_dihedral_deg << ".." << report.quality.max_dihedral_deg << ", volume "
-            << report.quality.volume << " vs " << report.surface_volume << ", boundary distance "
+  INFO(name << ": " << mesh->num_tets() << " tets, cell " << report.cell_size << " m, dihedral " << report.quality.min_dihedral_deg << ".."
+            << report.quality.max_dihedral_deg << ", volume " << report.quality.volume << " vs " << report.surface_volume << ", boundary distance "
             << report.boundary_distance_max << ", sharp rounding " << report.surface_to_mesh_max);
   CHECK(std::abs(mesh->num_tets() / 10000.0 - 1) <= 0.1);
   CHECK(report.quality.inverted == 0);

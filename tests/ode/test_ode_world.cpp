@@ -16,12 +16,12 @@
 #include <thread>
 #include <vector>
 
+using Eigen::Vector3d;
 using fracture::BodyId;
 using fracture::BodyState;
 using fracture::ContactEvent;
 using fracture::RigidBodyDesc;
 using fracture::ode::OdeWorld;
-using Eigen::Vector3d;
 
 namespace {
 
@@ -62,9 +62,7 @@ BodyState state(const OdeWorld& w, BodyId id) {
   return *s;
 }
 
-double angle_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return a.angularDistance(b) * 180 / M_PI;
-}
+double angle_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return a.angularDistance(b) * 180 / M_PI; }
 
 // A box as a ready hull with the vertex and face order btConvexHullComputer gave its 8 corners
 // (the adapter's hull computer until the adapter kit's Qhull replaced it): the stack of six of
@@ -241,14 +239,12 @@ TEST_CASE("ode convex boxes rest and stack without drift", "[ode]") {
   double worst_normal = 1;
   for (int i = 0; i < 5 * 240; ++i) {
     w->step(kDt);
-    for (const ContactEvent& e : w->contact_events())
-      worst_normal = std::min(worst_normal, e.impulse.dot(e.normal) / e.impulse.norm());
+    for (const ContactEvent& e : w->contact_events()) worst_normal = std::min(worst_normal, e.impulse.dot(e.normal) / e.impulse.norm());
     w->clear_contact_events();
   }
   for (auto [id, s0] : {std::pair{lower, l0}, std::pair{upper, u0}, std::pair{on_box, b0}}) {
     const BodyState s = state(*w, id);
-    INFO("moved " << (s.position - s0.position).transpose() << " m, turned " << angle_deg(s.orientation, s0.orientation)
-                  << " deg");
+    INFO("moved " << (s.position - s0.position).transpose() << " m, turned " << angle_deg(s.orientation, s0.orientation) << " deg");
     CHECK((s.position - s0.position).norm() < 2e-3);
     CHECK(angle_deg(s.orientation, s0.orientation) < 0.5);
     CHECK(s.linear_velocity.norm() < 1e-3);
@@ -349,7 +345,7 @@ TEST_CASE("ode siblings created overlapping ignore each other until they separat
     REQUIRE(w->contact_events().size > 0);
     for (const ContactEvent& e : w->contact_events()) CHECK(((e.a == a && e.b == b) || (e.a == b && e.b == a)));
     CHECK(state(*w, b).position.x() - state(*w, a).position.x() > 0.19);  // they did not pass through
-    CHECK(impulse_on(*w, a).x() < -1);  // a was stopped
+    CHECK(impulse_on(*w, a).x() < -1);                                    // a was stopped
   }
   SECTION("siblings that first meet later collide") {
     auto w = OdeWorld::make_default(Vector3d::Zero());
@@ -532,8 +528,7 @@ TEST_CASE("ode a pile of random hulls settles on the ground and a wall", "[ode]"
   double worst_push = 0;
   for (int i = 0; i < 6 * 240; ++i) {
     w->step(kDt);
-    for (const ContactEvent& e : w->contact_events())
-      worst_push = std::min(worst_push, e.impulse.dot(e.normal) / e.impulse.norm());
+    for (const ContactEvent& e : w->contact_events()) worst_push = std::min(worst_push, e.impulse.dot(e.normal) / e.impulse.norm());
     w->clear_contact_events();
   }
   CHECK(worst_push > -1e-9);  // contacts only push (up to rounding)
@@ -608,8 +603,7 @@ TEST_CASE("ode a failed Dantzig step is redone from the saved states with consis
   auto w = OdeWorld::make_default();
   w->add_ground_plane();
   std::vector<BodyId> ids;
-  for (int i = 0; i < 6; ++i)
-    ids.push_back(w->create_body(legacy_box_desc({0.1, 0.1, 0.1}, 1, {0.01 * i, 0.005 * i, 0.1 + 0.2 * i})));
+  for (int i = 0; i < 6; ++i) ids.push_back(w->create_body(legacy_box_desc({0.1, 0.1, 0.1}, 1, {0.01 * i, 0.005 * i, 0.1 + 0.2 * i})));
   int checked = 0;
   for (int k = 0; k < 240; ++k) {
     std::vector<BodyState> before;
@@ -827,13 +821,13 @@ TEST_CASE("ode rejects unusable descriptions and ready hulls with a clear last_e
       {[](fracture::ConvexHull& h) { h.face_offsets.pop_back(); }, "face_offsets"},
       {[](fracture::ConvexHull& h) { h.face_vertices[5] = 8; }, "does not exist"},
       {[](fracture::ConvexHull& h) { h.planes[1].head<3>() *= 2; }, "unit"},
-      {[](fracture::ConvexHull& h) { std::reverse(h.face_vertices.begin(), h.face_vertices.begin() + 4); },
-       "clockwise"},
+      {[](fracture::ConvexHull& h) { std::reverse(h.face_vertices.begin(), h.face_vertices.begin() + 4); }, "clockwise"},
       {[](fracture::ConvexHull& h) {  // the -z face missing: an open surface
          h.planes.pop_back();
          h.face_offsets.pop_back();
          h.face_vertices.resize(20);
-       }, "shared by exactly two faces"},
+       },
+       "shared by exactly two faces"},
       {[](fracture::ConvexHull& h) { h.planes[0].w() = -0.2; }, "strictly inside"}};
   for (const auto& [edit, message] : bad) {
     RigidBodyDesc d = good;
@@ -1000,7 +994,7 @@ TEST_CASE("ode a sleeping box hit from above is supported by the ground as an aw
   };
   const auto [awake_impulse, awake_lowest] = drop_on(false);
   const auto [asleep_impulse, asleep_lowest] = drop_on(true);
-  CHECK(awake_impulse > 2 * 3);  // the ground stopped the falling box through the base
+  CHECK(awake_impulse > 2 * 3);                                  // the ground stopped the falling box through the base
   CHECK(asleep_impulse == Approx(awake_impulse).epsilon(1e-4));  // (7.73 against 8.15 without the ground contacts)
   CHECK(asleep_lowest == Approx(awake_lowest).margin(1e-6));
   CHECK(asleep_lowest > 0.05 - 2e-3);  // (37.9 mm without them)
@@ -1023,8 +1017,7 @@ TEST_CASE("ode last_error names the call, the body and the problem", "[ode]") {
   w->create_bodies(descs.data(), 2, BodyId{}, out.data());
   CHECK(out[0].valid());
   CHECK_FALSE(out[1].valid());
-  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") &&
-                                  Catch::Contains("not positive and finite"));
+  CHECK_THAT(w->last_error(), Catch::StartsWith("create_bodies[1](unnamed body): principal inertia") && Catch::Contains("not positive and finite"));
   // ODE's own limits on parts, in the same words.
   RigidBodyDesc few = box_desc({0.1, 0.1, 0.1}, 1, {0, 0, 1});
   few.name = "shard";

@@ -27,8 +27,7 @@ fracture::TriMesh<double> box_surface(const Vec3& lo, const Vec3& hi) {
 
 }  // namespace
 
-TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly like their metre-sized twins",
-          "[reliability][scale]") {
+TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly like their metre-sized twins", "[reliability][scale]") {
   // The mesher works scale-free: a body far from metre size is meshed scaled by a power of two
   // (exact in floating point). So the cube of side L gives exactly the mesh of its twin of side
   // L2 = 2^k L (k chosen to bring it near 1 m, where nothing is rescaled), scaled back. The same
@@ -65,11 +64,11 @@ TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly
     input.impact.contacts.push_back(contact);
     input.impact.body_velocity = Vec3(0, 0, -speed);
     input.motion.center = body->mass.center;
-    input.motion.linear_velocity = Vec3(0.3, -0.2, 1.0);  // rebounding (m/s)
+    input.motion.linear_velocity = Vec3(0.3, -0.2, 1.0);       // rebounding (m/s)
     input.motion.angular_velocity = Vec3(0.3, 0.1, -0.2) / L;  // the same rim speeds at every size
     fracture::BreakSettings bs;
     bs.load.share = fracture::ContactShare::Engine;  // the corner contact as given (a flat ground would hold the bottom face)
-    bs.cap_energy = false;  // the solve's energy as it is
+    bs.cap_energy = false;                           // the solve's energy as it is
     bs.fracture.tensile_strength = 0;
     bs.fracture.toughness = 8.2 * L;
     bs.collision_shapes = false;

@@ -30,8 +30,7 @@ bool valid_tet_mesh(const TetMesh<double>& m) {
   for (int t = 0; t < m.num_tets(); ++t) {
     for (int k = 0; k < 4; ++k)
       if (m.tets(t, k) < 0 || m.tets(t, k) >= m.num_nodes()) return false;
-    const Eigen::Vector3d a = m.nodes.row(m.tets(t, 0)), b = m.nodes.row(m.tets(t, 1)), c = m.nodes.row(m.tets(t, 2)),
-                          d = m.nodes.row(m.tets(t, 3));
+    const Eigen::Vector3d a = m.nodes.row(m.tets(t, 0)), b = m.nodes.row(m.tets(t, 1)), c = m.nodes.row(m.tets(t, 2)), d = m.nodes.row(m.tets(t, 3));
     if (!(fracture::tet_signed_volume(a, b, c, d) > 0)) return false;
   }
   return true;
@@ -64,8 +63,17 @@ TEST_CASE("Every truncation of a valid tet mesh file is refused naming the file,
       {"cube22.msh", read_file(dir.file("cube22.msh")), [&](const std::string& t) { return dir.write("t22.msh", t); }},
       {"cube41.msh", read_file(dir.file("cube41.msh")), [&](const std::string& t) { return dir.write("t41.msh", t); }},
       {"cube.vtk", read_file(dir.file("cube.vtk")), [&](const std::string& t) { return dir.write("t.vtk", t); }},
-      {"cube.node", node, [&](const std::string& t) { dir.write("tn.ele", ele); return dir.write("tn.node", t); }},
-      {"cube.ele", ele, [&](const std::string& t) { dir.write("te.node", node); dir.write("te.ele", t); return dir.file("te.node"); }},
+      {"cube.node", node,
+       [&](const std::string& t) {
+         dir.write("tn.ele", ele);
+         return dir.write("tn.node", t);
+       }},
+      {"cube.ele", ele,
+       [&](const std::string& t) {
+         dir.write("te.node", node);
+         dir.write("te.ele", t);
+         return dir.file("te.node");
+       }},
   };
   for (const Case& c : cases) {
     INFO(c.name);
@@ -95,8 +103,9 @@ TEST_CASE("Every truncation of a valid tet mesh file is refused naming the file,
 }
 
 TEST_CASE("Every truncation of a closed OBJ surface is refused or read as faces in range", "[reliability][io][obj]") {
-  const std::string obj = "# cube\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-                          "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  const std::string obj =
+      "# cube\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
   int closed = 0;
   for (size_t cut = 0; cut < obj.size(); ++cut) {
     INFO("cut at byte " << cut);
@@ -134,8 +143,10 @@ TEST_CASE("Empty, blank and binary-garbage files of every format are refused nam
       auto r = fracture::read_tet_mesh(path);
       REQUIRE_FALSE(r.ok());
       CHECK(names(r.error(), kind));
-      if (kind != "garbage") CHECK(r.error().code == ErrorCode::EmptyFile);
-      else CHECK((r.error().code == ErrorCode::ParseError || r.error().code == ErrorCode::UnsupportedFormat));
+      if (kind != "garbage")
+        CHECK(r.error().code == ErrorCode::EmptyFile);
+      else
+        CHECK((r.error().code == ErrorCode::ParseError || r.error().code == ErrorCode::UnsupportedFormat));
     }
     const std::string obj = dir.write(kind + ".obj", text);
     auto r = fracture::read_obj(obj);
@@ -183,8 +194,8 @@ std::string gmsh22(const HandMesh& m) {
 }
 std::string gmsh41(const HandMesh& m) {
   const size_t N = m.nodes.size(), T = m.tets.size();
-  std::string s = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 " + std::to_string(N) + " 1 " + std::to_string(N) + "\n3 1 0 " +
-                  std::to_string(N) + "\n";
+  std::string s =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 " + std::to_string(N) + " 1 " + std::to_string(N) + "\n3 1 0 " + std::to_string(N) + "\n";
   for (size_t i = 0; i < N; ++i) s += std::to_string(i + 1) + "\n";
   for (size_t i = 0; i < N; ++i) s += m.nodes[i][0] + " " + m.nodes[i][1] + " " + m.nodes[i][2] + "\n";
   s += "$EndNodes\n$Elements\n1 " + std::to_string(T) + " 1 " + std::to_string(T) + "\n3 1 4 " + std::to_string(T) + "\n";
@@ -200,16 +211,15 @@ std::string vtk(const HandMesh& m) {
   std::string s = "# vtk DataFile Version 3.0\nhand\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS " + std::to_string(N) + " double\n";
   for (const auto& n : m.nodes) s += n[0] + " " + n[1] + " " + n[2] + "\n";
   s += "CELLS " + std::to_string(T) + " " + std::to_string(5 * T) + "\n";
-  for (const auto& t : m.tets) s += "4 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + " " + std::to_string(t[3]) + "\n";
+  for (const auto& t : m.tets)
+    s += "4 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + " " + std::to_string(t[3]) + "\n";
   s += "CELL_TYPES " + std::to_string(T) + "\n";
   for (size_t t = 0; t < T; ++t) s += "10\n";
   return s;
 }
 
 // Two positive tets sharing the face (1, 2, 3), nodes 0 and 4 on either side.
-HandMesh two_tets() {
-  return {{{"0", "0", "0"}, {"1", "0", "0"}, {"0", "1", "0"}, {"0", "0", "1"}, {"1", "1", "1"}}, {{0, 1, 2, 3}, {4, 2, 1, 3}}};
-}
+HandMesh two_tets() { return {{{"0", "0", "0"}, {"1", "0", "0"}, {"0", "1", "0"}, {"0", "0", "1"}, {"1", "1", "1"}}, {{0, 1, 2, 3}, {4, 2, 1, 3}}}; }
 
 struct Outcome {
   bool ok = false;
@@ -259,10 +269,27 @@ TEST_CASE("The same defect gives the same error, naming the file and the culprit
       {"inf", [](HandMesh& m) { m.nodes[4][2] = "-inf"; }, ErrorCode::NonFiniteValue, "Inf"},
       {"index_too_large", [](HandMesh& m) { m.tets[1][0] = 7; }, ErrorCode::IndexOutOfRange, ""},
       {"index_negative", [](HandMesh& m) { m.tets[0][2] = -1; }, ErrorCode::IndexOutOfRange, ""},
-      {"flat_tet", [](HandMesh& m) { m.nodes[4] = {"0.5", "0.5", "0"}; m.tets[1] = {0, 1, 2, 4}; }, ErrorCode::DegenerateElement, "tet 1"},
-      {"repeated_node", [](HandMesh& m) { m.tets[1] = {4, 2, 2, 3}; }, ErrorCode::DegenerateElement, "tet 1"},
-      {"overlapping", [](HandMesh& m) { m.nodes[4] = {"0.2", "0.2", "0.2"}; }, ErrorCode::InvertedElement, "tet 1"},
-      {"face_of_three", [](HandMesh& m) { m.nodes.push_back({"0.9", "0.9", "0.8"}); m.tets.push_back({5, 2, 1, 3}); },
+      {"flat_tet",
+       [](HandMesh& m) {
+         m.nodes[4] = {"0.5", "0.5", "0"};
+         m.tets[1] = {0, 1, 2, 4};
+       },
+       ErrorCode::DegenerateElement, "tet 1"},
+      {"repeated_node",
+       [](HandMesh& m) {
+         m.tets[1] = {4, 2, 2, 3};
+       },
+       ErrorCode::DegenerateElement, "tet 1"},
+      {"overlapping",
+       [](HandMesh& m) {
+         m.nodes[4] = {"0.2", "0.2", "0.2"};
+       },
+       ErrorCode::InvertedElement, "tet 1"},
+      {"face_of_three",
+       [](HandMesh& m) {
+         m.nodes.push_back({"0.9", "0.9", "0.8"});
+         m.tets.push_back({5, 2, 1, 3});
+       },
        ErrorCode::NonManifold, ""},
       {"no_tets", [](HandMesh& m) { m.tets.clear(); }, ErrorCode::EmptyFile, ""},
   };
@@ -307,8 +334,8 @@ TEST_CASE("Repairable tet meshes are repaired the same way in every format, and 
   }
   SECTION("unreferenced nodes (one a copy of a used node) are removed") {
     HandMesh m = two_tets();
-    m.nodes.push_back({"5", "5", "5"});       // used by no tet
-    m.nodes.push_back({"1", "1", "1"});       // a copy of node 4, used by no tet
+    m.nodes.push_back({"5", "5", "5"});  // used by no tet
+    m.nodes.push_back({"1", "1", "1"});  // a copy of node 4, used by no tet
     for (const auto& [format, o] : read_in_every_format(dir, "unreferenced", m)) {
       INFO(format << ": " << o.message);
       REQUIRE(o.ok);

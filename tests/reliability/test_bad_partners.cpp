@@ -211,7 +211,7 @@ TEST_CASE("A glass block thrown at a static (mass 0) box: no error, no NaN, it b
     INFO(o.events << " fracture events");
     for (const auto& e : o.errors) FAIL_CHECK(e);
     CHECK(o.finite);
-    CHECK(o.events >= 1);      // 20 m/s into a wall breaks 20 kg of glass (energy criterion)
+    CHECK(o.events >= 1);    // 20 m/s into a wall breaks 20 kg of glass (energy criterion)
     CHECK(o.block_vx < 20);  // and the wall stopped it: nothing went through
   }
 }

@@ -113,8 +113,7 @@ fracture::FractureSystemSettings immediate() {
 
 }  // namespace
 
-TEST_CASE("An absurd material is refused by prepare_body, fracture_body and FractureSystem::add_body, naming the field",
-          "[reliability][material]") {
+TEST_CASE("An absurd material is refused by prepare_body, fracture_body and FractureSystem::add_body, naming the field", "[reliability][material]") {
   const fracture::TetMesh<double> mesh = fracture::test::box_mesh(2, 2, 2, 0.1, 0.1, 0.1);
   for (const BadMaterial& b : kBadMaterials) {
     INFO(b.what);
@@ -133,7 +132,7 @@ TEST_CASE("An absurd material is refused by prepare_body, fracture_body and Frac
     REQUIRE_FALSE(added.ok());
     CHECK(contains(added.error().message, b.says));
     CHECK(added.error().message.rfind("add_body('vase_03.obj'): ", 0) == 0);  // which body, first
-    CHECK(world.bodies.empty());  // nothing half-made left in the World
+    CHECK(world.bodies.empty());                                              // nothing half-made left in the World
   }
   // fracture_body reads Gc and rho (E and nu only reach it through the solved energy).
   auto body = fracture::prepare_body(mesh, fracture::materials::glass());
@@ -208,7 +207,9 @@ TEST_CASE("An impact with a NaN or Inf impulse, point, normal or velocity is ref
       {"NaN impulse", [](fracture::ImpactInput& in) { in.contacts[0].impulse.x() = kNaN; }, ErrorCode::NonFiniteValue, "impulse of contact 0"},
       {"Inf impulse", [](fracture::ImpactInput& in) { in.contacts[0].impulse.z() = -kInf; }, ErrorCode::NonFiniteValue, "impulse of contact 0"},
       {"NaN impulse on a second contact",
-       [](fracture::ImpactInput& in) { in.contacts.push_back({Vec3(0.1, 0.1, 0.3), Vec3::Zero(), Vec3(kNaN, kNaN, kNaN)}); },
+       [](fracture::ImpactInput& in) {
+         in.contacts.push_back({Vec3(0.1, 0.1, 0.3), Vec3::Zero(), Vec3(kNaN, kNaN, kNaN)});
+       },
        ErrorCode::NonFiniteValue, "impulse of contact 1"},
       {"NaN point", [](fracture::ImpactInput& in) { in.contacts[0].point.y() = kNaN; }, ErrorCode::NonFiniteValue, "point of contact 0"},
       {"Inf normal", [](fracture::ImpactInput& in) { in.contacts[0].normal.y() = kInf; }, ErrorCode::NonFiniteValue, "normal of contact 0"},
@@ -229,8 +230,7 @@ TEST_CASE("An impact with a NaN or Inf impulse, point, normal or velocity is ref
   }
 }
 
-TEST_CASE("FractureSystem reports NaN/Inf contact events and zero-mass partners from the engine and stays usable",
-          "[reliability][world]") {
+TEST_CASE("FractureSystem reports NaN/Inf contact events and zero-mass partners from the engine and stays usable", "[reliability][world]") {
   ScriptedWorld world;
   fracture::FractureSystem system(world, immediate());
   auto id = system.add_body(glass_block());

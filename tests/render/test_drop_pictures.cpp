@@ -14,9 +14,9 @@ namespace {
 
 struct Stats {
   int width = 0, height = 0;
-  double luminance_sd = 0;    // over the image (0..255)
-  double crack_fraction = 0;  // pixels of the cracks' orange
-  double object_fraction = 0; // pixels much darker or brighter than the floor and the sky (the body, its shadow)
+  double luminance_sd = 0;     // over the image (0..255)
+  double crack_fraction = 0;   // pixels of the cracks' orange
+  double object_fraction = 0;  // pixels much darker or brighter than the floor and the sky (the body, its shadow)
 };
 
 Stats stats_of(const std::string& path) {

@@ -91,8 +91,7 @@ TEST_CASE("every backend gives the same impact energy, linear and corotational",
       REQUIRE(sol.ok());
       CHECK(sol->converged);
       const double E = strain_energy(body.value(), sol.value())->total;
-      std::printf("%s / %s: E = %.12e J, %d iteration(s)\n", to_string(b), mode == SolveMode::Linear ? "linear" : "corotational", E,
-                  sol->iterations);
+      std::printf("%s / %s: E = %.12e J, %d iteration(s)\n", to_string(b), mode == SolveMode::Linear ? "linear" : "corotational", E, sol->iterations);
       if (reference == 0) reference = E;
       CHECK(std::abs(E - reference) <= 1e-9 * reference);
     }

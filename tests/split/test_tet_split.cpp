@@ -15,8 +15,8 @@ namespace {
 
 struct Region {
   double volume = 0;
-  std::map<std::array<int, 3>, int> faces;                     // sorted face -> sub-tets using it
-  std::map<std::array<int, 3>, std::array<int, 3>> oriented;   // sorted face -> as its sub-tet has it
+  std::map<std::array<int, 3>, int> faces;                    // sorted face -> sub-tets using it
+  std::map<std::array<int, 3>, std::array<int, 3>> oriented;  // sorted face -> as its sub-tet has it
 };
 
 // The faces of a region used by one of its sub-tets form its boundary: the directed edges of
@@ -37,10 +37,9 @@ bool closed(const Region& r) {
 
 TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]") {
   const CutPlacement placement = GENERATE(CutPlacement::Midpoint, CutPlacement::Bisector);
-  const std::array<int, 4> pattern = GENERATE(std::array<int, 4>{0, 0, 0, 1}, std::array<int, 4>{1, 0, 0, 0},
-                                              std::array<int, 4>{0, 0, 1, 1}, std::array<int, 4>{0, 1, 0, 1},
-                                              std::array<int, 4>{0, 0, 1, 2}, std::array<int, 4>{2, 1, 0, 0},
-                                              std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{3, 1, 0, 2});
+  const std::array<int, 4> pattern =
+      GENERATE(std::array<int, 4>{0, 0, 0, 1}, std::array<int, 4>{1, 0, 0, 0}, std::array<int, 4>{0, 0, 1, 1}, std::array<int, 4>{0, 1, 0, 1},
+               std::array<int, 4>{0, 0, 1, 2}, std::array<int, 4>{2, 1, 0, 0}, std::array<int, 4>{0, 1, 2, 3}, std::array<int, 4>{3, 1, 0, 2});
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1, 1);
   // Many trials: Bisector cut points land anywhere in their clamping ranges, and a cone that is
@@ -59,7 +58,8 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     fracture::TetSplit<double> split;
     fracture::SplitSettings settings;
     settings.placement = placement;
-    fracture::split_tet<double>(5, ids, x, pattern, [&](int o) { return points[o]; }, settings, split);
+    fracture::split_tet<double>(
+        5, ids, x, pattern, [&](int o) { return points[o]; }, settings, split);
 
     const double volume = fracture::tet_signed_volume(x[0], x[1], x[2], x[3]);
     std::map<int, Region> regions;
@@ -67,8 +67,8 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     for (int t = 0; t < split.num_sub_tets; ++t) {
       const auto& st = split.sub_tets[t];
       const auto& P = split.points;
-      const double v = fracture::tet_signed_volume(P[st.points[0]].position, P[st.points[1]].position,
-                                                   P[st.points[2]].position, P[st.points[3]].position);
+      const double v =
+          fracture::tet_signed_volume(P[st.points[0]].position, P[st.points[1]].position, P[st.points[2]].position, P[st.points[3]].position);
       REQUIRE(v > 0);
       sum += v;
       Region& r = regions[st.owner];
@@ -137,7 +137,8 @@ TEST_CASE("Each split case keeps the volume and gives closed regions", "[split]"
     }
     CHECK(split.crack_area() > 0);
     // The point loop's crack area is split_tet's, bit for bit.
-    CHECK(fracture::split_crack_area<double>(ids, x, pattern, [&](int o) { return points[o]; }, settings) == split.crack_area());
+    CHECK(fracture::split_crack_area<double>(
+              ids, x, pattern, [&](int o) { return points[o]; }, settings) == split.crack_area());
     // Only four owners need an interior point. Sub-tets and crack triangles: 1+3 4 and 1, 2+2 6
     // and 2, 2+1+1 12 and 5, 1+1+1+1 24 and 12.
     const size_t owners = distinct.size();
@@ -160,7 +161,8 @@ TEST_CASE("Bisector cuts of a 1+3 tet are planar and on the bisector", "[split]"
   fracture::TetSplit<double> split;
   fracture::SplitSettings settings;
   settings.placement = CutPlacement::Bisector;
-  fracture::split_tet<double>(0, {0, 1, 2, 3}, x, {0, 1, 1, 1}, [&](int o) { return o == 0 ? pa : pb; }, settings, split);
+  fracture::split_tet<double>(
+      0, {0, 1, 2, 3}, x, {0, 1, 1, 1}, [&](int o) { return o == 0 ? pa : pb; }, settings, split);
   const Vec3 n = (pb - pa).normalized();
   const double d = n.dot((pa + pb) / 2);
   for (int k = 0; k < split.num_cracks; ++k)

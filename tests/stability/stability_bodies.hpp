@@ -56,8 +56,8 @@ inline fracture::ImpactInput landing(const fracture::PreparedBody<double>& body,
 /// (unless `cap` is false), the parent at rest after it (fully inelastic), as FractureSystem does.
 /// The one contact as given (ContactShare::Engine): these tests are about the stages after the
 /// load (the stiffness share would find the whole underside on the flat ground).
-inline fracture::BrokenBody land(const fracture::PreparedBody<double>& body, const fracture::ImpactInput& in,
-                                 const fracture::FractureSettings& fs, bool cap = true) {
+inline fracture::BrokenBody land(const fracture::PreparedBody<double>& body, const fracture::ImpactInput& in, const fracture::FractureSettings& fs,
+                                 bool cap = true) {
   fracture::BreakInput input;
   input.impact = in;
   input.motion.center = body.mass.center;

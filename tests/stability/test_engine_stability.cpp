@@ -187,9 +187,10 @@ StackResult heavy_on_light(const std::string& engine, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("Stability: in the engines, an impulse over the step would change the load 16x from 60 to 240 Hz - the Hertz contact time "
-          "does not",
-          "[stability][contact_time][engine]") {
+TEST_CASE(
+    "Stability: in the engines, an impulse over the step would change the load 16x from 60 to 240 Hz - the Hertz contact time "
+    "does not",
+    "[stability][contact_time][engine]") {
   const std::string engine = GENERATE(from_range(drop::available_engines()));
   INFO(engine);
   const FirstEvent coarse = first_event(engine, 1.0 / 60, 6.3), fine = first_event(engine, 1.0 / 240, 6.3);
@@ -197,10 +198,11 @@ TEST_CASE("Stability: in the engines, an impulse over the step would change the 
   REQUIRE(fine.found);
   // What J / dt would have given, from the impulses the engine reported (E_S ~ F^2, linear solve).
   const double naive_ratio = std::pow((fine.impulse / (1.0 / 240)) / (coarse.impulse / (1.0 / 60)), 2);
-  std::printf("%s: 60 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | 240 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | J/dt "
-              "would scale E_S by %.1f\n",
-              engine.c_str(), coarse.impulse, coarse.contact_time, coarse.strain_energy_uncapped, coarse.pieces, fine.impulse,
-              fine.contact_time, fine.strain_energy_uncapped, fine.pieces, naive_ratio);
+  std::printf(
+      "%s: 60 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | 240 Hz: J %.3f N s, t_c %.3e s, E_S %.4e J, %d pieces | J/dt "
+      "would scale E_S by %.1f\n",
+      engine.c_str(), coarse.impulse, coarse.contact_time, coarse.strain_energy_uncapped, coarse.pieces, fine.impulse, fine.contact_time,
+      fine.strain_energy_uncapped, fine.pieces, naive_ratio);
   CHECK(naive_ratio > 8);  // the naive force: an order of magnitude more energy at 240 Hz
   // The library: the contact time is the same at both steps; the energy moves much less than the
   // naive one would (what remains is the engine's contacts: ODE spreads a landing over several
@@ -245,9 +247,10 @@ TEST_CASE("Stability: an impact far above the budgets in the engines - budgets r
   }
   std::string list;
   for (const auto& b : budgets) list += std::string(fracture::to_string(b)) + "; ";
-  std::printf("%s: 80 m/s impact: %d events (at most %d in a step), at most %d pieces and %d points per event, %d live debris; budgets "
-              "reported: %s\n",
-              engine.c_str(), events, max_events_in_step, max_pieces_in_event, points, system.debris_count(), list.c_str());
+  std::printf(
+      "%s: 80 m/s impact: %d events (at most %d in a step), at most %d pieces and %d points per event, %d live debris; budgets "
+      "reported: %s\n",
+      engine.c_str(), events, max_events_in_step, max_pieces_in_event, points, system.debris_count(), list.c_str());
   CHECK(events >= 1);
   CHECK(points_budget);
   CHECK(budgets.count(fracture::Budget::PiecesPerEvent) == 1);
@@ -264,11 +267,11 @@ TEST_CASE("Stability: heavy bodies on light debris in the engines - no explosion
   double worst = 0, restarted_worst = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const StackResult r = heavy_on_light(engine, seed);
-    std::printf("%s seed %llu: %d pieces (lightest %.3g kg); settling: ratio %.4f, fastest %.1f m/s; under the %.0f kg box: ratio %.4f, "
-                "fastest %.1f m/s, %d fractures, restarted ratio %.3g; the engine created %.3g J (of %.3g J)\n",
-                engine.c_str(), static_cast<unsigned long long>(seed), r.pieces, r.light_mass, r.settling.max_energy_ratio, r.settling.max_speed,
-                r.heavy_mass, r.under_box.max_energy_ratio, r.under_box.max_speed, r.events_under_box, r.restarted_ratio, r.energy_created,
-                r.energy_scale);
+    std::printf(
+        "%s seed %llu: %d pieces (lightest %.3g kg); settling: ratio %.4f, fastest %.1f m/s; under the %.0f kg box: ratio %.4f, "
+        "fastest %.1f m/s, %d fractures, restarted ratio %.3g; the engine created %.3g J (of %.3g J)\n",
+        engine.c_str(), static_cast<unsigned long long>(seed), r.pieces, r.light_mass, r.settling.max_energy_ratio, r.settling.max_speed,
+        r.heavy_mass, r.under_box.max_energy_ratio, r.under_box.max_speed, r.events_under_box, r.restarted_ratio, r.energy_created, r.energy_scale);
     CHECK(r.pieces >= 5);
     CHECK(r.heavy_mass / r.light_mass > 100);
     CHECK(r.settling.max_energy_ratio <= 1.01);

@@ -50,8 +50,7 @@ std::vector<double> sorted_volumes(const FractureResult<double>& r) {
 
 }  // namespace
 
-TEST_CASE("Stability: linear FEM under large rotation - spurious energy and fracture, while corotational is invariant",
-          "[stability][corotational]") {
+TEST_CASE("Stability: linear FEM under large rotation - spurious energy and fracture, while corotational is invariant", "[stability][corotational]") {
   // A soft 1 x 0.6 x 0.5 m block (2 MPa: the impact strains reach ~1e-3, so the linear model is
   // exact in the rest frame) hit on its top face, then the same impact on the block rotated by
   // theta about an oblique axis (the forces rotated with it).
@@ -87,8 +86,8 @@ TEST_CASE("Stability: linear FEM under large rotation - spurious energy and frac
     const double theta = deg * kPi / 180;
     const double C = energy_at(theta, SolveMode::Corotational), L = energy_at(theta, SolveMode::Linear);
     const double corot_error = std::abs(C - E0) / E0, linear_error = std::abs(L - E0) / E0;
-    std::printf("rotation %4.0f deg: corotational E = %.6e J (rel. error %.1e), linear E = %.6e J (rel. error %.3g)\n", deg, C, corot_error,
-                L, linear_error);
+    std::printf("rotation %4.0f deg: corotational E = %.6e J (rel. error %.1e), linear E = %.6e J (rel. error %.3g)\n", deg, C, corot_error, L,
+                linear_error);
     CHECK(corot_error <= 1e-8);
     if (deg >= 15) CHECK(linear_error > 0.1);  // the naive model: wrong by more than 10% from 15 degrees on,
     if (deg >= 30) CHECK(linear_error > 0.5);  // by more than half from 30 degrees on
@@ -159,9 +158,9 @@ TEST_CASE("Stability: Newton polar decomposition keeps an inverted tet inverted 
   CHECK(polar_rotation(F0).rotation.determinant() == Approx(1.0).margin(1e-12));
   const auto [det_newton, E_newton] = relax(true);
   const auto [det_svd, E_svd] = relax(false);
-  std::printf("inverted tet relaxed: Newton polar det F = %.4f (energy %.3e J), SVD det F = %.4f (energy %.3e J)\n", det_newton, E_newton,
-              det_svd, E_svd);
-  CHECK(det_newton == Approx(-1.0).margin(1e-3));  // the mirror image: still inverted...
+  std::printf("inverted tet relaxed: Newton polar det F = %.4f (energy %.3e J), SVD det F = %.4f (energy %.3e J)\n", det_newton, E_newton, det_svd,
+              E_svd);
+  CHECK(det_newton == Approx(-1.0).margin(1e-3));     // the mirror image: still inverted...
   CHECK(E_newton <= 1e-9 * material.youngs_modulus);  // ...and it sees no strain at all
   CHECK(det_svd == Approx(1.0).margin(1e-3));         // restored
   CHECK(E_svd <= 1e-9 * material.youngs_modulus);

@@ -56,8 +56,8 @@ TEST_CASE("Stability: an impulse divided by the engine's step depends on dt - th
   CHECK(naive_energy[3] / naive_energy[1] == Approx(16.0).epsilon(0.02));
   CHECK(naive_energy[5] / naive_energy[0] == Approx(std::pow(1000.0 / 30, 2)).epsilon(0.05));
   for (int k = 0; k <= 5; ++k) CHECK(naive_pieces[static_cast<size_t>(k)] == 1);  // 30 Hz to 1 kHz: never breaks
-  CHECK(naive_pieces[6] >= 2);  // a 4 kHz step breaks the same landing
-  CHECK(naive_stress[1] < 0.05 * body.material.tensile_strength);  // at 60 Hz the peak stress is a few percent of glass's strength
+  CHECK(naive_pieces[6] >= 2);                                                    // a 4 kHz step breaks the same landing
+  CHECK(naive_stress[1] < 0.05 * body.material.tensile_strength);                 // at 60 Hz the peak stress is a few percent of glass's strength
   // The library's load breaks it (as a 2 m drop of glass does), with a contact time far below any
   // engine step: J / dt underestimates the force 20-300x.
   CHECK(hertz_pieces >= 2);
@@ -111,8 +111,9 @@ TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces
   };
   const Quality naive = measure(CutPlacement::Bisector, 1e-3), clamped = measure(CutPlacement::Bisector, 0.1),
                 midpoint = measure(CutPlacement::Midpoint, 0.1);
-  std::printf("smallest dihedral angle of the pieces' tets (histogram, degrees: <0.1 <1 <2 <5 <10 <20 rest); smallest tet volume / mean "
-              "tet volume of the body\n");
+  std::printf(
+      "smallest dihedral angle of the pieces' tets (histogram, degrees: <0.1 <1 <2 <5 <10 <20 rest); smallest tet volume / mean "
+      "tet volume of the body\n");
   for (const auto& [name, q] : {std::make_pair("Bisector, clamp 0.001", &naive), std::make_pair("Bisector, clamp 0.1  ", &clamped),
                                 std::make_pair("Midpoint             ", &midpoint)}) {
     std::printf("  %s (%zu pieces, %5d tets): min %.4f deg, min volume %.2e |", name, q->pieces, q->tets, q->min_deg, q->min_volume);
@@ -130,9 +131,8 @@ TEST_CASE("Stability: slivers from the split - a quality histogram of the pieces
   // Not bounded: the clamp bounds the cut points, not the sub-tets' angles (a cone from the
   // interior point over a face triangle can still be flat along one edge). Reported, not asserted.
   if (clamped.min_deg < 1.0)
-    WARN("known gap: with the clamp at 0.1 the smallest dihedral angle of the pieces' tets is " << clamped.min_deg << " deg ("
-                                                                                                << clamped_below_1 << " of " << clamped.tets
-                                                                                                << " tets below 1 deg)");
+    WARN("known gap: with the clamp at 0.1 the smallest dihedral angle of the pieces' tets is " << clamped.min_deg << " deg (" << clamped_below_1
+                                                                                                << " of " << clamped.tets << " tets below 1 deg)");
 }
 
 TEST_CASE("Stability: tiny debris gets huge speeds from a global energy share - merging or local energy bounds them", "[stability][debris]") {
@@ -172,16 +172,18 @@ TEST_CASE("Stability: tiny debris gets huge speeds from a global energy share - 
     over_bound += local.max_relative_speed > local.elastic_speed_bound + local.correction_speed + 1e-9;
     merged_count += merged.merged_pieces;
     cap = std::min(cap, std::sqrt(2 * (merged.strain_energy - merged.fracture_energy) / (1e-4 * body.mass.mass)));
-    std::printf("seed %llu: unmerged %zu pieces, fastest %.1f m/s | merged %zu pieces (%d merged), fastest %.1f m/s | unmerged, local "
-                "energy: fastest %.1f m/s (v_e %.1f m/s, correction %.2f m/s), %.0f%% of E_S - E_F dissipated\n",
-                static_cast<unsigned long long>(seed), naive.pieces.size(), max_piece_speed(naive), merged.pieces.size(),
-                merged.merged_pieces, max_piece_speed(merged), max_piece_speed(local), local.elastic_speed_bound, local.correction_speed,
-                100 * local.dissipated_energy / (local.strain_energy - local.fracture_energy));
+    std::printf(
+        "seed %llu: unmerged %zu pieces, fastest %.1f m/s | merged %zu pieces (%d merged), fastest %.1f m/s | unmerged, local "
+        "energy: fastest %.1f m/s (v_e %.1f m/s, correction %.2f m/s), %.0f%% of E_S - E_F dissipated\n",
+        static_cast<unsigned long long>(seed), naive.pieces.size(), max_piece_speed(naive), merged.pieces.size(), merged.merged_pieces,
+        max_piece_speed(merged), max_piece_speed(local), local.elastic_speed_bound, local.correction_speed,
+        100 * local.dissipated_energy / (local.strain_energy - local.fracture_energy));
   }
   const double V = body.mass.volume;
-  std::printf("12 m/s landing: smallest piece: unmerged %.2e of the body, merged %.2e; fastest: unmerged %.1f m/s, merged %.1f m/s (cap %.0f "
-              "m/s), unmerged with local energy %.1f m/s\n",
-              naive_min_volume / V, merged_min_volume / V, naive_speed, merged_speed, cap, local_speed);
+  std::printf(
+      "12 m/s landing: smallest piece: unmerged %.2e of the body, merged %.2e; fastest: unmerged %.1f m/s, merged %.1f m/s (cap %.0f "
+      "m/s), unmerged with local energy %.1f m/s\n",
+      naive_min_volume / V, merged_min_volume / V, naive_speed, merged_speed, cap, local_speed);
   CHECK(naive_min_volume < 1e-4 * V);
   // Unmerged crumbs with a global share fly faster than any merged piece. (Before cut points were
   // clamped correctly, Bisector crumbs at the nodes flew faster than the cap itself, 366 m/s.)
@@ -194,8 +196,7 @@ TEST_CASE("Stability: tiny debris gets huge speeds from a global energy share - 
   CHECK(local_speed < naive_speed / 2);
 }
 
-TEST_CASE("Stability: an impact far above the budget - the naive loop's work grows without bound, the budget caps it",
-          "[stability][budget]") {
+TEST_CASE("Stability: an impact far above the budget - the naive loop's work grows without bound, the budget caps it", "[stability][budget]") {
   // A 60 m/s landing with a low toughness: the energy criterion alone would keep adding points
   // (and cut tets) far past what a scene needs. The points budget stops it and says so.
   const PreparedBody<double>& body = stability::glass_spot();
@@ -208,12 +209,13 @@ TEST_CASE("Stability: an impact far above the budget - the naive loop's work gro
     return r;
   };
   const FractureResult<double> unbounded = run(100000), budget = run(64);
-  std::printf("60 m/s landing, Gc 0.5 J/m^2: no budget: %d points, %zu pieces, %d cut tets, %.0f ms | budget 64: %d points (reached: %s), %zu "
-              "pieces, %d cut tets, %.0f ms\n",
-              unbounded.points, unbounded.pieces.size(), unbounded.split_tets,
-              unbounded.ms_points + unbounded.ms_split + unbounded.ms_pieces + unbounded.ms_velocity, budget.points,
-              budget.points_budget_reached ? "yes" : "no", budget.pieces.size(), budget.split_tets,
-              budget.ms_points + budget.ms_split + budget.ms_pieces + budget.ms_velocity);
+  std::printf(
+      "60 m/s landing, Gc 0.5 J/m^2: no budget: %d points, %zu pieces, %d cut tets, %.0f ms | budget 64: %d points (reached: %s), %zu "
+      "pieces, %d cut tets, %.0f ms\n",
+      unbounded.points, unbounded.pieces.size(), unbounded.split_tets,
+      unbounded.ms_points + unbounded.ms_split + unbounded.ms_pieces + unbounded.ms_velocity, budget.points,
+      budget.points_budget_reached ? "yes" : "no", budget.pieces.size(), budget.split_tets,
+      budget.ms_points + budget.ms_split + budget.ms_pieces + budget.ms_velocity);
   CHECK(unbounded.points > 10 * 64);  // the naive loop: an order of magnitude past any scene's need
   CHECK_FALSE(unbounded.points_budget_reached);
   CHECK(budget.points <= 64);

@@ -114,7 +114,7 @@ TEST_CASE("Conformance: the piece count does not depend on the engine's time ste
     for (std::uint64_t seed = 1; seed <= (height == kBreaks ? 10u : 5u); ++seed) {
       drop::DropConfig c = glass_drop(engine, height, seed);
       c.dt = dt;
-      c.seconds = landing_time(height) + 0.15;  // the first impact and its events
+      c.seconds = landing_time(height) + 0.15;                                // the first impact and its events
       c.tune = [](fracture::FractureSystemSettings& s) { s.max_depth = 1; };  // the first fracture only
       const drop::DropResult r = drop::run_drop(c);
       REQUIRE(r.error.empty());
@@ -152,8 +152,8 @@ TEST_CASE("Conformance: the same drop breaks alike in every engine", "[conforman
     INFO(engine << " from " << height << " m: median E_S " << energy.back() << " J, " << pieces.back() << " pieces");
   }
   for (std::size_t k = 1; k < engines.size(); ++k) {
-    INFO(engines[k] << " against " << engines[0] << " from " << height << " m: E_S " << energy[k] << " / " << energy[0] << " J, pieces "
-                    << pieces[k] << " / " << pieces[0]);
+    INFO(engines[k] << " against " << engines[0] << " from " << height << " m: E_S " << energy[k] << " / " << energy[0] << " J, pieces " << pieces[k]
+                    << " / " << pieces[0]);
     CHECK(energy[k] / energy[0] == Approx(1).margin(0.1));
     CHECK(pieces[k] / pieces[0] == Approx(1).margin(0.15));
   }
@@ -375,7 +375,7 @@ TEST_CASE("Conformance: a body prepared on the worker thread is unbreakable unti
   const auto id = system.add_body(body);
   REQUIRE(id.ok());
   CHECK(system.is_breakable(id.value()));
-  CHECK_FALSE(system.is_prepared(id.value()));  // add_body returned before the factorization
+  CHECK_FALSE(system.is_prepared(id.value()));                 // add_body returned before the factorization
   REQUIRE(scene->world().body_state(id.value()).has_value());  // but the rigid body exists and falls
   system.wait_until_prepared();
   const fracture::StepReport& report = system.update();
@@ -507,9 +507,9 @@ TEST_CASE("Conformance: the World contract on a resting box", "[conformance]") {
     CHECK(e.a == box);  // the tracked dynamic body is a
     CHECK(e.b != box);
     CHECK(e.inverse_mass_a == Approx(1.0));
-    CHECK(e.inverse_mass_b == 0);                      // the static ground
-    CHECK(e.normal.z() == Approx(1).margin(1e-6));     // from b (the ground) towards a
-    CHECK(e.point.z() == Approx(0).margin(2e-3));      // on a's bottom face
+    CHECK(e.inverse_mass_b == 0);                   // the static ground
+    CHECK(e.normal.z() == Approx(1).margin(1e-6));  // from b (the ground) towards a
+    CHECK(e.point.z() == Approx(0).margin(2e-3));   // on a's bottom face
     CHECK(e.step == 0);
     received += e.impulse;
   }

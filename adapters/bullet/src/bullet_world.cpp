@@ -44,9 +44,7 @@ double angular_sleeping_threshold(const BodySettings& s, double r) {
 // btDynamicsWorld keeps its post-tick callback protected and has no getter; a pointer to the
 // member taken through a derived class reads it (the standard, well-defined idiom).
 struct TickCallbackAccess : btDynamicsWorld {
-  static btInternalTickCallback post_tick(const btDynamicsWorld& w) {
-    return w.*(&TickCallbackAccess::m_internalTickCallback);
-  }
+  static btInternalTickCallback post_tick(const btDynamicsWorld& w) { return w.*(&TickCallbackAccess::m_internalTickCallback); }
 };
 
 // The worlds currently wrapped: the tick callback has only the world pointer to find its adapter
@@ -121,11 +119,9 @@ struct BulletWorld::Impl {
     for (std::uint32_t i = 0; i < slots.slot_count(); ++i)
       if (slots.live(i) && slots.at(i).owned_body) world.removeRigidBody(slots.at(i).body);
     slots = {};
-    if (TickCallbackAccess::post_tick(world) == &Impl::on_tick)
-      world.setInternalTickCallback(user_tick, world.getWorldUserInfo(), false);
+    if (TickCallbackAccess::post_tick(world) == &Impl::on_tick) world.setInternalTickCallback(user_tick, world.getWorldUserInfo(), false);
     std::lock_guard<std::mutex> lock(registry_mutex);
-    registry.erase(std::remove_if(registry.begin(), registry.end(), [&](const auto& e) { return e.second == this; }),
-                   registry.end());
+    registry.erase(std::remove_if(registry.begin(), registry.end(), [&](const auto& e) { return e.second == this; }), registry.end());
   }
 
   static void on_tick(btDynamicsWorld* w, btScalar dt) {
@@ -180,8 +176,8 @@ struct BulletWorld::Impl {
     slots.erase(id);  // the old id is stale from now on
   }
 
-  BodyId add_owned(std::vector<std::unique_ptr<btCollisionShape>> shapes, const btTransform& pose, btScalar mass,
-                   const btVector3& inertia, double friction, double restitution, bool small_debris = false) {
+  BodyId add_owned(std::vector<std::unique_ptr<btCollisionShape>> shapes, const btTransform& pose, btScalar mass, const btVector3& inertia,
+                   double friction, double restitution, bool small_debris = false) {
     auto motion = std::make_unique<btDefaultMotionState>(pose);
     btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shapes.back().get(), inertia);
     info.m_friction = btScalar(friction);
@@ -189,9 +185,8 @@ struct BulletWorld::Impl {
     info.m_linearSleepingThreshold = btScalar(settings.linear_sleeping_threshold);
     info.m_angularSleepingThreshold = btScalar(settings.angular_sleeping_threshold);
     auto body = std::make_unique<btRigidBody>(info);  // sets the mass properties via setMassProps
-    if (small_debris)  // never paired with other small debris (see the header comment)
-      world.addRigidBody(body.get(), btBroadphaseProxy::DebrisFilter,
-                         btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::DebrisFilter);
+    if (small_debris)                                 // never paired with other small debris (see the header comment)
+      world.addRigidBody(body.get(), btBroadphaseProxy::DebrisFilter, btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::DebrisFilter);
     else
       world.addRigidBody(body.get());
     const BodyId id = track(body.get());
@@ -227,15 +222,13 @@ struct BulletWorld::Impl {
       shapes.push_back(std::move(compound));
     }
     const Eigen::Quaterniond q = desc.orientation.normalized();
-    const btTransform pose(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-                           to_bt(desc.position));
-    const BodyId id = add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia),
-                                desc.friction, desc.restitution, desc.small_debris);
+    const btTransform pose(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), to_bt(desc.position));
+    const BodyId id =
+        add_owned(std::move(shapes), pose, btScalar(desc.mass), to_bt(desc.principal_inertia), desc.friction, desc.restitution, desc.small_debris);
     btRigidBody* body = slots.find(id)->body;
     body->setLinearVelocity(to_bt(desc.linear_velocity));
     body->setAngularVelocity(to_bt(desc.angular_velocity));
-    body->setSleepingThresholds(btScalar(settings.linear_sleeping_threshold),
-                                btScalar(angular_sleeping_threshold(settings, radius)));
+    body->setSleepingThresholds(btScalar(settings.linear_sleeping_threshold), btScalar(angular_sleeping_threshold(settings, radius)));
     if (settings.ccd && single && inner_radius > 0) {
       body->setCcdMotionThreshold(btScalar(inner_radius));
       body->setCcdSweptSphereRadius(btScalar(0.9 * inner_radius));
@@ -256,8 +249,7 @@ struct BulletWorld::Impl {
   // regrows none of them (each grows geometrically: repeated small batches do not reallocate).
   void reserve(std::size_t count) {
     slots.reserve(count);
-    if (double(slot_of.size() + count) > slot_of.max_load_factor() * double(slot_of.bucket_count()))
-      slot_of.reserve(2 * (slot_of.size() + count));
+    if (double(slot_of.size() + count) > slot_of.max_load_factor() * double(slot_of.bucket_count())) slot_of.reserve(2 * (slot_of.size() + count));
     grow(world.getCollisionObjectArray(), std::size_t(world.getNumCollisionObjects()) + count);
     grow(world.getNonStaticRigidBodies(), std::size_t(world.getNonStaticRigidBodies().size()) + count);
   }
@@ -355,8 +347,7 @@ struct BulletWorld::Impl {
         const btManifoldPoint& pt = m->getContactPoint(j);
         if (!(pt.getAppliedImpulse() > 0)) continue;
         // Body A (o0) receives +n λ + friction; n = m_normalWorldOnB points from B to A.
-        btVector3 impulse = pt.m_normalWorldOnB * pt.getAppliedImpulse() +
-                            pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1;
+        btVector3 impulse = pt.m_normalWorldOnB * pt.getAppliedImpulse() + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1;
         if (two_directions) impulse += pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
         ContactEvent e;
         e.a = s0 == kNone ? BodyId{} : id_of(s0);
@@ -409,7 +400,7 @@ int BulletWorld::step(double dt, int max_substeps, double fixed_dt) {
     impl_->error = "step: dt must be positive and finite, fixed_dt >= 0";
     return 0;
   }
-  if (fixed_dt == 0) {  // exactly one substep of dt, without Bullet's time accumulator (whose
+  if (fixed_dt == 0) {          // exactly one substep of dt, without Bullet's time accumulator (whose
     impl_->configured_dt = dt;  // float remainder can swallow a step when dt changes)
     return impl_->world.stepSimulation(btScalar(dt), 0);
   }
@@ -426,8 +417,7 @@ BodyId BulletWorld::adopt(btRigidBody* body) {
   return s.track(body);
 }
 
-BodyId BulletWorld::add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
-                                   double friction, double restitution) {
+BodyId BulletWorld::add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position, double friction, double restitution) {
   Impl& s = *impl_;
   if (!s.hooked) return s.fail(s.error);
   if (!finite(half_extents) || !(half_extents.minCoeff() > 0) || !finite(position))
@@ -438,8 +428,7 @@ BodyId BulletWorld::add_static_box(const Eigen::Vector3d& half_extents, const Ei
   return s.add_owned(std::move(shapes), pose, 0, btVector3(0, 0, 0), friction, restitution);
 }
 
-BodyId BulletWorld::add_ground_plane(const Eigen::Vector3d& normal, double offset, double friction,
-                                     double restitution) {
+BodyId BulletWorld::add_ground_plane(const Eigen::Vector3d& normal, double offset, double friction, double restitution) {
   Impl& s = *impl_;
   if (!s.hooked) return s.fail(s.error);
   if (!finite(normal) || !(normal.norm() > 0) || !std::isfinite(offset))

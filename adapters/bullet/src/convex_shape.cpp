@@ -70,8 +70,8 @@ ShrunkHull shrink_hull(const std::vector<Vector3d>& points, const HullSettings& 
   // The shrink is clamped by Bullet to inner_radius_fraction × (distance from the hull's volume
   // centroid to its nearest face); it returns the amount actually applied, which is the margin.
   const double margin = std::max(0.0, settings.margin);
-  const double shift = hull.compute(input[0].data(), stride, int(input.size()), btScalar(margin),
-                                    btScalar(std::max(0.0, settings.inner_radius_fraction)));
+  const double shift =
+      hull.compute(input[0].data(), stride, int(input.size()), btScalar(margin), btScalar(std::max(0.0, settings.inner_radius_fraction)));
   out.margin = shift;
   if (!(shift > 0)) {
     // Flat, a segment or a point (no volume to shrink into), or the shrink failed: keep the hull
@@ -110,9 +110,7 @@ double hull_volume(const std::vector<Vector3d>& points) {
   hull.compute(points[0].data(), int(sizeof(Vector3d)), int(points.size()), 0, 0);
   const Vector3d o = hull.vertices.size() > 0 ? to_eigen(hull.vertices[0]) : Vector3d::Zero();
   double six_v = 0;
-  for_each_face_triangle(hull, [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
-    six_v += (a - o).dot((b - o).cross(c - o));
-  });
+  for_each_face_triangle(hull, [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) { six_v += (a - o).dot((b - o).cross(c - o)); });
   return six_v / 6;
 }
 

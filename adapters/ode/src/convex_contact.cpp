@@ -53,8 +53,8 @@ void clip(const std::vector<Vec3>& in, const Vec3& s, double offset, std::vector
 
 }  // namespace
 
-int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeomID g1, const ConvexPolyhedron& b,
-                           const Placement& pb, dGeomID g2, dContactGeom* out, int max_contacts) {
+int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeomID g1, const ConvexPolyhedron& b, const Placement& pb, dGeomID g2,
+                           dContactGeom* out, int max_contacts) {
   if (max_contacts < 1) return 0;
   // Everything in a's frame.
   const Eigen::Matrix3d R = pa.rotation.transpose() * pb.rotation;
@@ -118,8 +118,7 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
   };
 
   if (best_ea && sep_e > kRelEdgeTolerance * std::max(sep_a, sep_b) + kAbsTolerance) {
-    const Vec3 on_a = closest_points(a.vertex(best_ea->v0), a.vertex(best_ea->v1), b_points_[best_eb->v0],
-                                     b_points_[best_eb->v1]).first;
+    const Vec3 on_a = closest_points(a.vertex(best_ea->v0), a.vertex(best_ea->v1), b_points_[best_eb->v0], b_points_[best_eb->v1]).first;
     emit(0, on_a, -axis_e, -sep_e);
     return 1;
   }
@@ -128,9 +127,7 @@ int ConvexContact::collide(const ConvexPolyhedron& a, const Placement& pa, dGeom
   const bool ref_is_a = !(sep_b > kRelFaceTolerance * sep_a + kAbsTolerance);
   const Vec3 ref_n = ref_is_a ? Vec3(a.normal(face_a)) : b_normal(face_b);
   const double ref_d = ref_is_a ? a.offset(face_a) : b_offset(face_b);
-  auto ref_vertex = [&](unsigned k) -> Vec3 {
-    return ref_is_a ? Vec3(a.vertex(a.face_vertex(face_a, k))) : b_points_[b.face_vertex(face_b, k)];
-  };
+  auto ref_vertex = [&](unsigned k) -> Vec3 { return ref_is_a ? Vec3(a.vertex(a.face_vertex(face_a, k))) : b_points_[b.face_vertex(face_b, k)]; };
   const unsigned ref_size = ref_is_a ? a.face_size(face_a) : b.face_size(face_b);
   // The incident face: the other's face most anti-parallel to the reference normal.
   const ConvexPolyhedron& inc = ref_is_a ? b : a;

@@ -33,8 +33,8 @@ class ConvexContact {
   /// depth >= 0 (m), pos (world, m) on a's surface: a vertex of the incident face clipped to the
   /// reference face (moved onto that face when it is a's), or a's point of two crossing edges.
   /// Returns their number: 0 when the two are separated.
-  int collide(const ConvexPolyhedron& a, const Placement& pa, dGeomID g1, const ConvexPolyhedron& b,
-              const Placement& pb, dGeomID g2, dContactGeom* out, int max_contacts);
+  int collide(const ConvexPolyhedron& a, const Placement& pa, dGeomID g1, const ConvexPolyhedron& b, const Placement& pb, dGeomID g2,
+              dContactGeom* out, int max_contacts);
 
  private:
   std::vector<Eigen::Vector3d> b_points_, b_normals_;  // b's vertices and face normals in a's frame

@@ -71,16 +71,14 @@ ConvexPolyhedron make_unit_box() {
   for (int i = 0; i < 8; ++i)
     for (int c = 0; c < 3; ++c) box.points.push_back((i >> c) & 1 ? 1.0 : -1.0);
   // Vertex i has coordinate c positive when bit c of i is set.
-  box.polygons = {4, 1, 3, 7, 5,  4, 0, 4, 6, 2,  4, 2, 6, 7, 3,
-                  4, 0, 1, 5, 4,  4, 4, 5, 7, 6,  4, 0, 2, 3, 1};
+  box.polygons = {4, 1, 3, 7, 5, 4, 0, 4, 6, 2, 4, 2, 6, 7, 3, 4, 0, 1, 5, 4, 4, 4, 5, 7, 6, 4, 0, 2, 3, 1};
   finish(box, 1.0);
   return box;
 }
 
 }  // namespace
 
-std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out,
-                             Eigen::Vector3d& centre) {
+std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out, Eigen::Vector3d& centre) {
   const Result<ConvexHull> hull = adapter_kit::point_hull(cloud, int(max_vertices));
   if (!hull) return hull.error().message;
   const char* why = make_convex_polyhedron(hull.value(), out, centre);
@@ -111,11 +109,10 @@ const char* make_convex_polyhedron(const ConvexHull& hull, ConvexPolyhedron& p, 
     Eigen::Vector3d newell = Eigen::Vector3d::Zero();  // twice the face's area along its normal
     for (int k = begin; k < end; ++k) {
       const int next = k + 1 < end ? k + 1 : begin;
-      newell += hull.vertices[std::size_t(hull.face_vertices[std::size_t(k)])].cross(
-          hull.vertices[std::size_t(hull.face_vertices[std::size_t(next)])]);
+      newell +=
+          hull.vertices[std::size_t(hull.face_vertices[std::size_t(k)])].cross(hull.vertices[std::size_t(hull.face_vertices[std::size_t(next)])]);
     }
-    if (!(newell.dot(n) > kSliverArea * extent * extent))
-      return "a hull face is wound clockwise seen from outside its plane, or has no area";
+    if (!(newell.dot(n) > kSliverArea * extent * extent)) return "a hull face is wound clockwise seen from outside its plane, or has no area";
     for (int c = 0; c < 3; ++c) p.planes[4 * f + c] = n[c];
     p.planes[4 * f + 3] = d;
     p.face_start[f] = at;

@@ -21,9 +21,9 @@ struct ConvexPolyhedron {
     unsigned v0, v1;  ///< vertex indices
     unsigned f0, f1;  ///< the two faces sharing the edge
   };
-  std::vector<dReal> points;       ///< x, y, z per vertex (m)
-  std::vector<dReal> planes;       ///< a, b, c, d per face: unit outward normal, n·x = d (m)
-  std::vector<unsigned> polygons;  ///< per face: vertex count, then indices, CCW seen from outside
+  std::vector<dReal> points;         ///< x, y, z per vertex (m)
+  std::vector<dReal> planes;         ///< a, b, c, d per face: unit outward normal, n·x = d (m)
+  std::vector<unsigned> polygons;    ///< per face: vertex count, then indices, CCW seen from outside
   std::vector<unsigned> face_start;  ///< per face: where its count sits in polygons
   std::vector<Edge> edges;
 
@@ -40,8 +40,7 @@ struct ConvexPolyhedron {
 /// most max_vertices support points when larger), re-centred on the mean of its vertices as
 /// make_convex_polyhedron does (`centre` receives that mean, the geom's offset). "" or why not:
 /// fewer than 4 points, a non-finite point, a flat or degenerate set, qhull's error.
-std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out,
-                             Eigen::Vector3d& centre);
+std::string make_convex_hull(const std::vector<Eigen::Vector3d>& cloud, unsigned max_vertices, ConvexPolyhedron& out, Eigen::Vector3d& centre);
 
 /// The polyhedron of a ready hull as given (no hull computation): its vertices, planes and faces,
 /// re-centred on the mean of its vertices (`centre` receives that mean in the hull's frame, the

@@ -98,9 +98,7 @@ void set_sleeping(dBodyID body, const OdeWorld::BodySettings& s, double r) {
   dBodyEnable(body);  // starts the countdowns from these settings (dBodyCreate started them from the world's)
 }
 
-std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
-  return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
-}
+std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) { return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j); }
 
 // Set by the message handler when dWorldStep's LCP reports a failure (under g_solver_mutex).
 bool g_lcp_failed = false;
@@ -159,7 +157,7 @@ struct OdeWorld::Impl {
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID group = nullptr;
-  bool owns_world = false;  // world and space
+  bool owns_world = false;                         // world and space
   dThreadingImplementationID threading = nullptr;  // make_default's world steps with its own
   bool owns_group = false;
   double step_size = kDefaultStepSize;
@@ -229,14 +227,12 @@ struct OdeWorld::Impl {
     for (std::size_t k = 0; k < desc.hulls.size(); ++k) {
       const ConvexHull& hull = desc.hulls[k];
       if (hull.margin != 0) {  // shrunk for an engine with margins: its polytope's vertices as a part
-        if (std::string why = add_cloud(hull.vertices); !why.empty())
-          return "hull " + std::to_string(k) + " (margin != 0, used as a part): " + why;
+        if (std::string why = add_cloud(hull.vertices); !why.empty()) return "hull " + std::to_string(k) + " (margin != 0, used as a part): " + why;
         continue;
       }
       Part part;
       part.shape = std::make_unique<detail::ConvexPolyhedron>();
-      if (const char* why = detail::make_convex_polyhedron(hull, *part.shape, part.offset))
-        return "hull " + std::to_string(k) + ": " + why;
+      if (const char* why = detail::make_convex_polyhedron(hull, *part.shape, part.offset)) return "hull " + std::to_string(k) + ": " + why;
       parts.push_back(std::move(part));
     }
     return "";
@@ -257,13 +253,11 @@ struct OdeWorld::Impl {
     dBodySetAngularVel(body, desc.angular_velocity.x(), desc.angular_velocity.y(), desc.angular_velocity.z());
     double radius = 0;  // of the body's geometry about its centre of mass (m)
     for (const Part& part : parts)
-      for (unsigned v = 0; v < part.shape->vertex_count(); ++v)
-        radius = std::max(radius, (part.offset + part.shape->vertex(v)).norm());
+      for (unsigned v = 0; v < part.shape->vertex_count(); ++v) radius = std::max(radius, (part.offset + part.shape->vertex(v)).norm());
     set_sleeping(body, settings, radius);
     for (Part& part : parts) {
       const detail::ConvexPolyhedron& s = *part.shape;
-      part.geom = dCreateConvex(space, s.planes.data(), s.face_count(), s.points.data(), s.vertex_count(),
-                                s.polygons.data());
+      part.geom = dCreateConvex(space, s.planes.data(), s.face_count(), s.points.data(), s.vertex_count(), s.polygons.data());
       dGeomSetBody(part.geom, body);
       dGeomSetOffsetPosition(part.geom, part.offset.x(), part.offset.y(), part.offset.z());
       shape_by_geom[part.geom] = &s;
@@ -441,8 +435,8 @@ struct OdeWorld::Impl {
       *fb = dJointFeedback{};  // a joint the solver skips reports nothing
       dJointSetFeedback(joint, fb);
       const dContactGeom& g = raw[k];
-      pending.push_back({fb, a, b, inv1, inv2, Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]),
-                         Eigen::Vector3d(g.normal[0], g.normal[1], g.normal[2])});
+      pending.push_back(
+          {fb, a, b, inv1, inv2, Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]), Eigen::Vector3d(g.normal[0], g.normal[1], g.normal[2])});
     }
     return n;
   }
@@ -547,8 +541,7 @@ struct OdeWorld::Impl {
 
 // --- OdeWorld ------------------------------------------------------------------------------------
 
-OdeWorld::OdeWorld(dWorldID world, dSpaceID space, dJointGroupID contact_group)
-    : impl_(std::make_unique<Impl>(world, space, contact_group, false)) {}
+OdeWorld::OdeWorld(dWorldID world, dSpaceID space, dJointGroupID contact_group) : impl_(std::make_unique<Impl>(world, space, contact_group, false)) {}
 
 std::unique_ptr<OdeWorld> OdeWorld::make_default(const Eigen::Vector3d& gravity) {
   acquire_ode();  // before dWorldCreate; the OdeWorld takes its own share below
@@ -583,10 +576,8 @@ void OdeWorld::create_bodies(const RigidBodyDesc* descs, std::size_t count, Body
   destroy_body(remove);
   s.slots.reserve(count);
   const std::size_t bodies = s.slot_by_body.size() + count;
-  if (double(bodies) > s.slot_by_body.max_load_factor() * double(s.slot_by_body.bucket_count()))
-    s.slot_by_body.reserve(2 * bodies);
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = s.create_checked(descs[i], "create_bodies[" + std::to_string(i) + "]");
+  if (double(bodies) > s.slot_by_body.max_load_factor() * double(s.slot_by_body.bucket_count())) s.slot_by_body.reserve(2 * bodies);
+  for (std::size_t i = 0; i < count; ++i) out[i] = s.create_checked(descs[i], "create_bodies[" + std::to_string(i) + "]");
 }
 
 void OdeWorld::destroy_body(BodyId id) {
@@ -597,7 +588,7 @@ std::optional<BodyState> OdeWorld::body_state(BodyId id) const {
   const Slot* slot = impl_->slots.find(id);
   if (!slot) return std::nullopt;
   BodyState s;
-  if (!slot->body) {  // a static helper
+  if (!slot->body) {                                        // a static helper
     if (dGeomGetClass(slot->static_geom) != dPlaneClass) {  // planes are not placeable
       const dReal* x = dGeomGetPosition(slot->static_geom);
       dQuaternion q;
@@ -688,8 +679,8 @@ BodyId OdeWorld::adopt(dBodyID body, double friction, double restitution) {
 BodyId OdeWorld::add_ground_plane(const Eigen::Vector3d& normal, double offset, double friction, double restitution) {
   Impl& s = *impl_;
   if (!normal.allFinite() || !(normal.norm() > 0) || !std::isfinite(offset))
-    return s.fail("add_ground_plane: the normal " + adapter_kit::format_vector(normal) +
-                  " must be non-zero and finite, the offset " + adapter_kit::format_number(offset) + " m finite");
+    return s.fail("add_ground_plane: the normal " + adapter_kit::format_vector(normal) + " must be non-zero and finite, the offset " +
+                  adapter_kit::format_number(offset) + " m finite");
   if (!valid_material(friction, restitution))
     return s.fail("add_ground_plane: friction " + adapter_kit::format_number(friction) + " must be finite and >= 0, restitution " +
                   adapter_kit::format_number(restitution) + " in [0, 1]");
@@ -697,14 +688,13 @@ BodyId OdeWorld::add_ground_plane(const Eigen::Vector3d& normal, double offset, 
   return s.add_static(dCreatePlane(s.space, n.x(), n.y(), n.z(), offset), {friction, restitution});
 }
 
-BodyId OdeWorld::add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
-                                const Eigen::Quaterniond& orientation, double friction, double restitution) {
+BodyId OdeWorld::add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
+                                double friction, double restitution) {
   Impl& s = *impl_;
-  if (!half_extents.allFinite() || !(half_extents.minCoeff() > 0) || !position.allFinite() ||
-      !orientation.coeffs().allFinite() || !(orientation.norm() > 0))
-    return s.fail("add_static_box: half extents " + adapter_kit::format_vector(half_extents) +
-                  " m must be positive and finite, the position " + adapter_kit::format_vector(position) +
-                  " m and orientation finite (the orientation non-zero)");
+  if (!half_extents.allFinite() || !(half_extents.minCoeff() > 0) || !position.allFinite() || !orientation.coeffs().allFinite() ||
+      !(orientation.norm() > 0))
+    return s.fail("add_static_box: half extents " + adapter_kit::format_vector(half_extents) + " m must be positive and finite, the position " +
+                  adapter_kit::format_vector(position) + " m and orientation finite (the orientation non-zero)");
   if (!valid_material(friction, restitution))
     return s.fail("add_static_box: friction " + adapter_kit::format_number(friction) + " must be finite and >= 0, restitution " +
                   adapter_kit::format_number(restitution) + " in [0, 1]");
@@ -728,8 +718,7 @@ void OdeWorld::set_material(dGeomID geom, double friction, double restitution) {
     return;
   }
   s.material_by_geom[geom] = {friction, restitution};
-  if (const auto it = s.slot_by_static_geom.find(geom); it != s.slot_by_static_geom.end())
-    s.slots.at(it->second).material = {friction, restitution};
+  if (const auto it = s.slot_by_static_geom.find(geom); it != s.slot_by_static_geom.end()) s.slots.at(it->second).material = {friction, restitution};
 }
 
 dBodyID OdeWorld::body(BodyId id) const {

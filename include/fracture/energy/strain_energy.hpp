@@ -53,9 +53,9 @@ struct StrainEnergy {
   /// #T by 3, descending (Pa); empty unless strain_energy was asked for them (all_principal_stresses)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor> principal_stresses;
   double max_principal_stress = 0;  ///< the largest principal stress of any tet (Pa, tension positive; 0 for no tets)
-  Vector energy_density;        ///< #T: psi = sigma : eps / 2 (J/m^3)
-  Vector energy;                ///< #T: psi V_e (J)
-  double total = 0;             ///< E_S = sum psi V_e (J), accumulated in double
+  Vector energy_density;            ///< #T: psi = sigma : eps / 2 (J/m^3)
+  Vector energy;                    ///< #T: psi V_e (J)
+  double total = 0;                 ///< E_S = sum psi V_e (J), accumulated in double
 };
 
 /// Strain energy of the displacement field `u` (#N by 3, m) with element rotations `rotations`
@@ -68,8 +68,8 @@ struct StrainEnergy {
 /// `all_principal_stresses` asks for every tet's three.
 /// Errors: InvalidArgument for arrays of the wrong size; NonFiniteValue for NaN/Inf displacements.
 template <class Scalar>
-Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements,
-                                           const NodalMatrix<Scalar>& u, const std::vector<typename TetElements<Scalar>::Matrix3>* rotations = nullptr,
+Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements, const NodalMatrix<Scalar>& u,
+                                           const std::vector<typename TetElements<Scalar>::Matrix3>* rotations = nullptr,
                                            bool all_principal_stresses = false) try {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   const int T = elements.num_tets();
@@ -137,7 +137,8 @@ Result<StrainEnergy<Scalar>> strain_energy(const TetMesh<Scalar>& mesh, const Te
 
 /// Strain energy of a solution of solve_impact on `body`.
 template <class Scalar>
-Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, const ImpactSolution<Scalar>& solution, bool all_principal_stresses = false) {
+Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, const ImpactSolution<Scalar>& solution,
+                                           bool all_principal_stresses = false) {
   return strain_energy(body.mesh, body.elements, solution.displacements, &solution.rotations, all_principal_stresses);
 }
 
@@ -145,8 +146,9 @@ Result<StrainEnergy<Scalar>> strain_energy(const PreparedBody<Scalar>& body, con
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const TetMesh<double>&, const TetElements<double>&, const NodalMatrix<double>&,
-    const std::vector<TetElements<double>::Matrix3>*, bool);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const TetMesh<double>&, const TetElements<double>&,
+                                                                                const NodalMatrix<double>&,
+                                                                                const std::vector<TetElements<double>::Matrix3>*, bool);
 FRACTURE_EXTERN_TEMPLATE_FEM Result<StrainEnergy<double>> strain_energy<double>(const PreparedBody<double>&, const ImpactSolution<double>&, bool);
 }  // namespace fracture
 #endif

@@ -18,14 +18,14 @@ template <class Scalar = double>
 struct BoundarySurface {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
-  std::vector<int> nodes;          ///< boundary nodes (indices into the mesh), ascending
-  Eigen::VectorXi node_slot;       ///< #N: position in `nodes`, or -1 for interior nodes
-  Vector node_area;                ///< per boundary node: a third of the adjacent boundary faces' area (m^2)
-  NodalMatrix<Scalar> node_normal; ///< per boundary node: area-weighted unit outward normal
-  NodalMatrix<Scalar> face_normal; ///< #B faces: unit outward normals
-  Vector face_area;                ///< #B faces (m^2)
-  Scalar mean_edge = 0;            ///< mean boundary edge length (m)
-  ClosestPointTree<Scalar> tree;   ///< over the boundary faces (face ids = rows of boundary_faces)
+  std::vector<int> nodes;           ///< boundary nodes (indices into the mesh), ascending
+  Eigen::VectorXi node_slot;        ///< #N: position in `nodes`, or -1 for interior nodes
+  Vector node_area;                 ///< per boundary node: a third of the adjacent boundary faces' area (m^2)
+  NodalMatrix<Scalar> node_normal;  ///< per boundary node: area-weighted unit outward normal
+  NodalMatrix<Scalar> face_normal;  ///< #B faces: unit outward normals
+  Vector face_area;                 ///< #B faces (m^2)
+  Scalar mean_edge = 0;             ///< mean boundary edge length (m)
+  ClosestPointTree<Scalar> tree;    ///< over the boundary faces (face ids = rows of boundary_faces)
 };
 
 /// Builds the BoundarySurface of `mesh` (boundary_faces must be up to date).

@@ -27,8 +27,8 @@ Result<Support321<Scalar>> choose_support(const TetMesh<Scalar>& mesh, const Eig
   if (N < 3) return Error{ErrorCode::InvalidArgument, "a 3-2-1 support needs at least three nodes"};
   for (int k = 0; k < 3; ++k)
     if (nodes[static_cast<std::size_t>(k)] < -1 || nodes[static_cast<std::size_t>(k)] >= N)
-      return Error{ErrorCode::IndexOutOfRange, "support node " + std::to_string(nodes[static_cast<std::size_t>(k)]) +
-                                                   " outside [0, " + std::to_string(N) + ")"};
+      return Error{ErrorCode::IndexOutOfRange,
+                   "support node " + std::to_string(nodes[static_cast<std::size_t>(k)]) + " outside [0, " + std::to_string(N) + ")"};
   auto X = [&](int i) -> Vector3 { return mesh.nodes.row(i).transpose(); };
   auto argmax = [&](auto&& score) {
     int best = 0;

@@ -34,8 +34,8 @@ struct ConstrainedSystem {
 
   DofMap<Scalar> dofs;
   StiffnessAssembler<Scalar> assembler;
-  std::unique_ptr<SparseMatrix> stiffness;         ///< K0, lower triangle (N/m)
-  std::unique_ptr<LinearSolver<Scalar>> solver;    ///< factored K0 (or a PCG on it); null if not factored
+  std::unique_ptr<SparseMatrix> stiffness;       ///< K0, lower triangle (N/m)
+  std::unique_ptr<LinearSolver<Scalar>> solver;  ///< factored K0 (or a PCG on it); null if not factored
   SystemTimings timings;
 
   bool factored() const { return solver != nullptr; }
@@ -52,8 +52,8 @@ struct ConstrainedSystem {
 /// Errors: InvalidArgument when no unknown is left or the matrix is not positive definite (a
 /// rigid mode left unconstrained), or the backend is unavailable.
 template <class Scalar>
-Result<ConstrainedSystem<Scalar>> make_constrained_system(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements,
-                                                          DofMap<Scalar> dofs, const SolverSettings& settings, bool factorize = true) try {
+Result<ConstrainedSystem<Scalar>> make_constrained_system(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements, DofMap<Scalar> dofs,
+                                                          const SolverSettings& settings, bool factorize = true) try {
   using Clock = std::chrono::steady_clock;
   ConstrainedSystem<Scalar> s;
   if (dofs.num_free == 0) return Error{ErrorCode::InvalidArgument, "every degree of freedom is constrained: nothing to solve"};
@@ -84,7 +84,7 @@ Result<ConstrainedSystem<Scalar>> make_constrained_system(const TetMesh<Scalar>&
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FEM Result<ConstrainedSystem<double>> make_constrained_system<double>(const TetMesh<double>&, const TetElements<double>&, DofMap<double>,
-    const SolverSettings&, bool);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ConstrainedSystem<double>> make_constrained_system<double>(const TetMesh<double>&, const TetElements<double>&,
+                                                                                               DofMap<double>, const SolverSettings&, bool);
 }  // namespace fracture
 #endif

@@ -17,10 +17,10 @@ template <class Scalar = double>
 struct DofMap {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 
-  Eigen::VectorXi index;            ///< 3N: unknown of (node i, local component k) at 3 i + k, or -1
-  int num_free = 0;                 ///< number of unknowns
-  Eigen::VectorXi basis_slot;       ///< #N: index into `bases`, or -1 for the identity basis
-  std::vector<Matrix3> bases;       ///< local bases (columns: local axes, orthonormal, rest frame)
+  Eigen::VectorXi index;               ///< 3N: unknown of (node i, local component k) at 3 i + k, or -1
+  int num_free = 0;                    ///< number of unknowns
+  Eigen::VectorXi basis_slot;          ///< #N: index into `bases`, or -1 for the identity basis
+  std::vector<Matrix3> bases;          ///< local bases (columns: local axes, orthonormal, rest frame)
   std::vector<int> constrained_nodes;  ///< nodes with at least one constrained component, ascending
 
   int num_nodes() const { return static_cast<int>(basis_slot.size()); }
@@ -39,8 +39,10 @@ void number_dofs(DofMap<Scalar>& d) {
   for (int i = 0; i < d.num_nodes(); ++i) {
     bool constrained = false;
     for (int k = 0; k < 3; ++k) {
-      if (d.index(3 * i + k) >= 0) d.index(3 * i + k) = next++;
-      else constrained = true;
+      if (d.index(3 * i + k) >= 0)
+        d.index(3 * i + k) = next++;
+      else
+        constrained = true;
     }
     if (constrained) d.constrained_nodes.push_back(i);
   }

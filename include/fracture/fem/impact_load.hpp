@@ -32,11 +32,14 @@ inline Status check_impact_input(const ImpactInput& input, const ImpactLoadSetti
   for (size_t i = 0; i < input.contacts.size(); ++i) {
     const Contact& c = input.contacts[i];
     const char* bad = !c.point.allFinite() ? "point" : !c.normal.allFinite() ? "normal" : !c.impulse.allFinite() ? "impulse" : nullptr;
-    if (bad) return Status(ErrorCode::NonFiniteValue, "impact: the " + std::string(bad) + " of contact " + std::to_string(i) + " is not finite (NaN or Inf)");
+    if (bad)
+      return Status(ErrorCode::NonFiniteValue,
+                    "impact: the " + std::string(bad) + " of contact " + std::to_string(i) + " is not finite (NaN or Inf)");
   }
   if (!input.body_velocity.allFinite() || !input.body_angular_velocity.allFinite())
     return Status(ErrorCode::NonFiniteValue, "impact: the body velocity is not finite");
-  if (!(input.other_mass > 0) || std::isnan(input.other_mass)) return Status(ErrorCode::InvalidArgument, "impact: other_mass must be > 0 (kg) or infinity");
+  if (!(input.other_mass > 0) || std::isnan(input.other_mass))
+    return Status(ErrorCode::InvalidArgument, "impact: other_mass must be > 0 (kg) or infinity");
   if (!(input.other_radius > 0) || std::isnan(input.other_radius))
     return Status(ErrorCode::InvalidArgument, "impact: other_radius must be > 0 (m) or infinity");
   if (!std::isfinite(input.contact_time) || input.contact_time < 0)
@@ -68,7 +71,8 @@ Result<PatchWeights> contact_patch_weights(const PreparedBody<Scalar>& body, con
   }
   const double hertz = hertz_contact_radius(normal_force, patch.effective_radius, patch.effective_modulus);
   // A region of several touching points is covered whole (its extent, plus a tenth).
-  return hertz_patch_weights(body, at, std::max(input.patch_radius > 0 ? input.patch_radius : hertz, 1.1 * extent), settings.min_patch_edges * at.edge, patch);
+  return hertz_patch_weights(body, at, std::max(input.patch_radius > 0 ? input.patch_radius : hertz, 1.1 * extent),
+                             settings.min_patch_edges * at.edge, patch);
 }
 
 // ContactShare::Engine: each contact's impulse J_k / t_c on its own patch.
@@ -338,9 +342,10 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
     h.body_mass = static_cast<double>(body.mass.mass);
     h.center = body.mass.center.template cast<double>();
     h.inertia_inverse = body.mass.inertia.template cast<double>().inverse();
-    h.effective_modulus = hertz_effective_modulus(body.material.youngs_modulus, body.material.poisson_ratio,
-                                                  input.other_material ? input.other_material->youngs_modulus : std::numeric_limits<double>::infinity(),
-                                                  input.other_material ? input.other_material->poisson_ratio : 0.0);
+    h.effective_modulus =
+        hertz_effective_modulus(body.material.youngs_modulus, body.material.poisson_ratio,
+                                input.other_material ? input.other_material->youngs_modulus : std::numeric_limits<double>::infinity(),
+                                input.other_material ? input.other_material->poisson_ratio : 0.0);
     ImpactLoad<Scalar> out;
     out.boundary = settings.boundary;
     out.share = settings.boundary == BoundaryCondition::LocalRadius ? ContactShare::Engine : settings.share;
@@ -376,6 +381,7 @@ Result<ImpactLoad<Scalar>> make_impact_load(const PreparedBody<Scalar>& body, co
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactLoad<double>> make_impact_load<double>(const PreparedBody<double>&, const ImpactInput&, const ImpactLoadSettings&);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactLoad<double>> make_impact_load<double>(const PreparedBody<double>&, const ImpactInput&,
+                                                                                 const ImpactLoadSettings&);
 }  // namespace fracture
 #endif

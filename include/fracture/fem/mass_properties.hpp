@@ -12,10 +12,10 @@ namespace fracture {
 /// Rigid-body mass properties.
 template <class Scalar = double>
 struct MassProperties {
-  Scalar mass = 0;                                                         ///< (kg)
-  Scalar volume = 0;                                                       ///< (m^3)
-  Eigen::Matrix<Scalar, 3, 1> center = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< centre of mass (m)
-  Eigen::Matrix<Scalar, 3, 3> inertia = Eigen::Matrix<Scalar, 3, 3>::Zero(); ///< inertia tensor about the centre of mass (kg m^2)
+  Scalar mass = 0;                                                            ///< (kg)
+  Scalar volume = 0;                                                          ///< (m^3)
+  Eigen::Matrix<Scalar, 3, 1> center = Eigen::Matrix<Scalar, 3, 1>::Zero();   ///< centre of mass (m)
+  Eigen::Matrix<Scalar, 3, 3> inertia = Eigen::Matrix<Scalar, 3, 3>::Zero();  ///< inertia tensor about the centre of mass (kg m^2)
 };
 
 /// Volume moments of a set of tets, accumulated tet by tet (pieces gather theirs while they are
@@ -42,9 +42,7 @@ struct MassMoments {
     volume += V;
     first += V * s / Scalar(4);
     const Scalar w = V / Scalar(20);
-    auto entry = [&](int i, int j) {
-      return s(i) * s(j) + p0(i) * p0(j) + p1(i) * p1(j) + p2(i) * p2(j) + p3(i) * p3(j);
-    };
+    auto entry = [&](int i, int j) { return s(i) * s(j) + p0(i) * p0(j) + p1(i) * p1(j) + p2(i) * p2(j) + p3(i) * p3(j); };
     xx += w * entry(0, 0);
     yy += w * entry(1, 1);
     zz += w * entry(2, 2);
@@ -77,8 +75,8 @@ template <class Scalar>
 MassProperties<Scalar> mass_properties(const TetMesh<Scalar>& mesh, double density) {
   MassMoments<Scalar> moments;
   for (int t = 0; t < mesh.num_tets(); ++t)
-    moments.add(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
-                mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose());
+    moments.add(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(), mesh.nodes.row(mesh.tets(t, 2)).transpose(),
+                mesh.nodes.row(mesh.tets(t, 3)).transpose());
   return moments.finish(density);
 }
 

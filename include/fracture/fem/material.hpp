@@ -32,13 +32,11 @@ inline Status validate_material(const Material& m, const std::string& name = "ma
     std::snprintf(number, sizeof number, "%g", value);
     return Status(code, name + ": " + what + " = " + number + "; " + rule);
   };
-  if (!std::isfinite(m.youngs_modulus) || !(m.youngs_modulus > 0))
-    return bad("Young's modulus E", m.youngs_modulus, "must be finite and > 0 (Pa)");
+  if (!std::isfinite(m.youngs_modulus) || !(m.youngs_modulus > 0)) return bad("Young's modulus E", m.youngs_modulus, "must be finite and > 0 (Pa)");
   if (!std::isfinite(m.poisson_ratio) || !(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
     return bad("Poisson's ratio nu", m.poisson_ratio, "must be finite and in [0, 0.5)");
   if (!std::isfinite(m.density) || !(m.density > 0)) return bad("density rho", m.density, "must be finite and > 0 (kg/m^3)");
-  if (!std::isfinite(m.toughness) || !(m.toughness > 0))
-    return bad("fracture toughness Gc", m.toughness, "must be finite and > 0 (J/m^2)");
+  if (!std::isfinite(m.toughness) || !(m.toughness > 0)) return bad("fracture toughness Gc", m.toughness, "must be finite and > 0 (J/m^2)");
   if (!std::isfinite(m.tensile_strength) || !(m.tensile_strength >= 0))
     return bad("tensile strength", m.tensile_strength, "must be finite and >= 0 (Pa; 0: no stress criterion)");
   return {};

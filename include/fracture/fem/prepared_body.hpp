@@ -31,16 +31,16 @@ namespace fracture {
 
 /// How to prepare a body.
 struct PrepareSettings {
-  SolverSettings solver;                       ///< backend of the support factorization
+  SolverSettings solver;                            ///< backend of the support factorization
   std::array<int, 3> support_nodes = {-1, -1, -1};  ///< 3-2-1 support nodes a, b, c; -1: chosen (see choose_support)
-  bool factorize = true;  ///< false: skip the support factorization (a body used only with fixed-node solves)
+  bool factorize = true;                            ///< false: skip the support factorization (a body used only with fixed-node solves)
 };
 
 /// Wall-clock cost of prepare_body (ms).
 struct PrepareTimings {
-  double elements = 0;  ///< per-tet precompute, masses, mass properties, surface data
-  SystemTimings system; ///< pattern, assembly, analysis, factorization of the support system
-  double total = 0;     ///< all of prepare_body
+  double elements = 0;   ///< per-tet precompute, masses, mass properties, surface data
+  SystemTimings system;  ///< pattern, assembly, analysis, factorization of the support system
+  double total = 0;      ///< all of prepare_body
 };
 
 /// A body ready for impacts. Holds its own copy of the mesh. Move-only. One solve at a time per
@@ -51,18 +51,18 @@ struct PreparedBody {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 
-  TetMesh<Scalar> mesh;                  ///< rest configuration (m), topology up to date
-  Material material;                     ///< SI
-  TetElements<Scalar> elements;          ///< Dm^-1, volumes, Lamé parameters
-  Vector lumped_mass;                    ///< #N nodal masses (kg)
-  MassProperties<Scalar> mass;           ///< exact mass (kg), volume (m^3), centre (m), inertia about it (kg m^2)
-  Scalar size = 0;                       ///< bounding-box diagonal (m): the length scale of tolerances
-  BoundarySurface<Scalar> boundary;      ///< surface data for contact loads
-  Support321<Scalar> support;            ///< the 3-2-1 support of the default boundary condition
-  ConstrainedSystem<Scalar> system;      ///< K0 on the support's unknowns and its factorization
-  SolverSettings solver_settings;        ///< as prepared (used for per-impact systems too)
+  TetMesh<Scalar> mesh;              ///< rest configuration (m), topology up to date
+  Material material;                 ///< SI
+  TetElements<Scalar> elements;      ///< Dm^-1, volumes, Lamé parameters
+  Vector lumped_mass;                ///< #N nodal masses (kg)
+  MassProperties<Scalar> mass;       ///< exact mass (kg), volume (m^3), centre (m), inertia about it (kg m^2)
+  Scalar size = 0;                   ///< bounding-box diagonal (m): the length scale of tolerances
+  BoundarySurface<Scalar> boundary;  ///< surface data for contact loads
+  Support321<Scalar> support;        ///< the 3-2-1 support of the default boundary condition
+  ConstrainedSystem<Scalar> system;  ///< K0 on the support's unknowns and its factorization
+  SolverSettings solver_settings;    ///< as prepared (used for per-impact systems too)
   PrepareTimings timings;
-  std::vector<Warning> warnings;         ///< conditions that make the results less accurate (volumetric locking: nu close to 0.5)
+  std::vector<Warning> warnings;  ///< conditions that make the results less accurate (volumetric locking: nu close to 0.5)
 
   int num_nodes() const { return mesh.num_nodes(); }
   int num_tets() const { return mesh.num_tets(); }
@@ -88,10 +88,9 @@ Result<PreparedBody<Scalar>> prepare_body(const TetMesh<Scalar>& mesh, const Mat
     if (Status s = validate_material(material); !s) return s.error();
     if (mesh.num_tets() == 0 || mesh.num_nodes() < 4) return Error{ErrorCode::InvalidArgument, "prepare_body: the mesh has no tets"};
     body.mesh = mesh;
-    if (body.mesh.neighbors.rows() != body.mesh.num_tets() ||
-        body.mesh.boundary_face_tet.size() != body.mesh.boundary_faces.rows() || body.mesh.boundary_faces.rows() == 0) {
-      if (body.mesh.update_topology() != 0)
-        return Error{ErrorCode::NonManifold, "prepare_body: faces shared by more than two tets"};
+    if (body.mesh.neighbors.rows() != body.mesh.num_tets() || body.mesh.boundary_face_tet.size() != body.mesh.boundary_faces.rows() ||
+        body.mesh.boundary_faces.rows() == 0) {
+      if (body.mesh.update_topology() != 0) return Error{ErrorCode::NonManifold, "prepare_body: faces shared by more than two tets"};
     }
     body.material = material;
     if (const VolumetricLocking locking = volumetric_locking(material); locking.at_risk)
@@ -103,8 +102,8 @@ Result<PreparedBody<Scalar>> prepare_body(const TetMesh<Scalar>& mesh, const Mat
     if (!(volume > 0)) return Error{ErrorCode::DegenerateElement, "prepare_body: the body has zero volume"};
     const int components = face_connected_components(body.mesh);
     if (components != 1)
-      return Error{ErrorCode::InvalidArgument, "prepare_body: the mesh has " + std::to_string(components) +
-                                                   " face-connected components; prepare each piece as its own body"};
+      return Error{ErrorCode::InvalidArgument,
+                   "prepare_body: the mesh has " + std::to_string(components) + " face-connected components; prepare each piece as its own body"};
     body.lumped_mass = lumped_masses(body.mesh, body.elements, material.density);
     body.mass = mass_properties(body.mesh, material.density);
     body.size = (body.mesh.nodes.colwise().maxCoeff() - body.mesh.nodes.colwise().minCoeff()).norm();

@@ -39,7 +39,8 @@ inline Result<SolveMode> solve_mode_by_name(const std::string& name) {
 
 /// How each corotational iteration solves K'(x_k) x_{k+1} = f_ext - f0'(x_k).
 enum class CorotationalInnerSolve {
-  PcgPrefactored,  ///< conjugate gradients on K', preconditioned by the pre-factored linear K0 (default; Jacobi on the assembled K' for the Pcg backend)
+  PcgPrefactored,  ///< conjugate gradients on K', preconditioned by the pre-factored linear K0 (default; Jacobi on the assembled K' for the Pcg
+                   ///< backend)
   Refactorize,     ///< factor K' anew each iteration with the body's backend (exact inner solves; costs a factorization each)
 };
 
@@ -67,10 +68,10 @@ struct SolveSettings {
 template <class Scalar = double>
 struct ImpactSolution {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-  NodalMatrix<Scalar> displacements;   ///< #N by 3: u = x - X (m), in the frame of the forces
-  std::vector<Matrix3> rotations;      ///< #T element rotations R_e (identity in Linear mode)
-  std::vector<char> inverted;          ///< #T: 1 where det F_e <= 0 at the solution
-  int inverted_count = 0;              ///< number of inverted tets
+  NodalMatrix<Scalar> displacements;  ///< #N by 3: u = x - X (m), in the frame of the forces
+  std::vector<Matrix3> rotations;     ///< #T element rotations R_e (identity in Linear mode)
+  std::vector<char> inverted;         ///< #T: 1 where det F_e <= 0 at the solution
+  int inverted_count = 0;             ///< number of inverted tets
   SolveMode mode = SolveMode::Linear;
   int iterations = 0;        ///< fixed-point iterations (1 in Linear mode): a fixed-point scheme, not Newton (K' is not the tangent)
   int inner_iterations = 0;  ///< CG iterations summed over the corotational iterations (0 when none ran)
@@ -275,7 +276,7 @@ Result<ImpactSolution<Scalar>> solve_impact(const PreparedBody<Scalar>& body, co
         sol.inverted_count = rotations_and_elastic_forces(mesh, body.elements, u, sol.rotations, sol.inverted, fint);
       }
       const bool rest_frame = Q.isIdentity(Scalar(0));
-      std::vector<Matrix3> relative;  // Q^T R_e: the rotations in the frame of the unknowns
+      std::vector<Matrix3> relative;                       // Q^T R_e: the rotations in the frame of the unknowns
       typename ConstrainedSystem<Scalar>::SparseMatrix K;  // K' in the frame of the unknowns
       std::unique_ptr<LinearSolver<Scalar>> refactor;
       NodalMatrix<Scalar> work, work_out;
@@ -315,7 +316,8 @@ Result<ImpactSolution<Scalar>> solve_impact(const PreparedBody<Scalar>& body, co
               }
             };
             LinearSolveReport rep;
-            if (Status s = detail::preconditioned_cg(apply, *system->solver, b, delta, settings.inner_tolerance, settings.max_inner_iterations, rep); !s)
+            if (Status s = detail::preconditioned_cg(apply, *system->solver, b, delta, settings.inner_tolerance, settings.max_inner_iterations, rep);
+                !s)
               return s.error();
             sol.inner_iterations += rep.iterations;
           } else if (settings.inner == CorotationalInnerSolve::PcgPrefactored) {
@@ -367,6 +369,7 @@ Result<ImpactSolution<Scalar>> solve_impact(const PreparedBody<Scalar>& body, co
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactSolution<double>> solve_impact<double>(const PreparedBody<double>&, const NodalLoad<double>&, const SolveSettings&);
+FRACTURE_EXTERN_TEMPLATE_FEM Result<ImpactSolution<double>> solve_impact<double>(const PreparedBody<double>&, const NodalLoad<double>&,
+                                                                                 const SolveSettings&);
 }  // namespace fracture
 #endif

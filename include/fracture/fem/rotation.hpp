@@ -12,7 +12,7 @@ namespace fracture {
 template <class Scalar>
 struct PolarRotation {
   Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< proper: R^T R = I, det R = +1
-  bool inverted = false;  ///< det F <= 0 (or F not finite): the element is inverted or flat
+  bool inverted = false;                                                           ///< det F <= 0 (or F not finite): the element is inverted or flat
 };
 
 /// Polar rotation by a 3×3 SVD with sign fix: F = U S V^T, then the sign of the last column of U

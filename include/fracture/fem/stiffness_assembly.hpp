@@ -101,8 +101,8 @@ class StiffnessAssembler {
   /// K = sum_e B^T (R_e K_e R_e^T) B over the unknowns, written into `K` (which must have this
   /// pattern, e.g. a copy of pattern()): values are overwritten, the structure is untouched.
   /// @param rotations  #T element rotations (in the frame of the unknowns), or nullptr for R = I (linear)
-  void assemble(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements, const DofMap<Scalar>& dofs,
-                const std::vector<Matrix3>* rotations, SparseMatrix& K) const {
+  void assemble(const TetMesh<Scalar>& mesh, const TetElements<Scalar>& elements, const DofMap<Scalar>& dofs, const std::vector<Matrix3>* rotations,
+                SparseMatrix& K) const {
     Scalar* values = K.valuePtr();
     std::fill(values, values + K.nonZeros(), Scalar(0));
     const Scalar lambda = elements.lambda, mu = elements.mu;

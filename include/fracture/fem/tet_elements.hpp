@@ -30,15 +30,13 @@ struct TetElements {
   /// #T by 9: row t is Dm^-1 of tet t, row-major (1/m); Dm = [X1-X0, X2-X0, X3-X0].
   Eigen::Matrix<Scalar, Eigen::Dynamic, 9, Eigen::RowMajor> rest_inverse;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> volume;  ///< #T rest volumes V_e (m^3), > 0
-  Scalar lambda = 0;                                 ///< first Lamé parameter (Pa)
-  Scalar mu = 0;                                     ///< shear modulus (Pa)
+  Scalar lambda = 0;                                ///< first Lamé parameter (Pa)
+  Scalar mu = 0;                                    ///< shear modulus (Pa)
 
   int num_tets() const { return static_cast<int>(volume.size()); }
 
   /// Dm^-1 of tet t (1/m).
-  Matrix3 rest_inverse_matrix(int t) const {
-    return Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(rest_inverse.row(t).data());
-  }
+  Matrix3 rest_inverse_matrix(int t) const { return Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(rest_inverse.row(t).data()); }
 
   /// Shape-function gradients of tet t: row a is grad N_a (1/m), a = 0..3.
   Gradients gradients(int t) const {
@@ -130,8 +128,8 @@ Result<TetElements<Scalar>> compute_tet_elements(const TetMesh<Scalar>& mesh, co
   for (int t = 0; t < T; ++t) {
     for (int k = 0; k < 4; ++k)
       if (mesh.tets(t, k) < 0 || mesh.tets(t, k) >= N)
-        return Error{ErrorCode::IndexOutOfRange, "tet " + std::to_string(t) + " references node " + std::to_string(mesh.tets(t, k)) +
-                                                     " outside [0, " + std::to_string(N) + ")"};
+        return Error{ErrorCode::IndexOutOfRange,
+                     "tet " + std::to_string(t) + " references node " + std::to_string(mesh.tets(t, k)) + " outside [0, " + std::to_string(N) + ")"};
     const Vector3 X0 = mesh.nodes.row(mesh.tets(t, 0)).transpose();
     Matrix3 Dm;
     Scalar longest = 0;
@@ -145,8 +143,8 @@ Result<TetElements<Scalar>> compute_tet_elements(const TetMesh<Scalar>& mesh, co
     if (!(std::abs(V) > Scalar(1e-12) * longest * longest * longest))
       return Error{ErrorCode::DegenerateElement, "tet " + std::to_string(t) + " has zero volume (" + std::to_string(double(V)) + " m^3)"};
     if (V < 0)
-      return Error{ErrorCode::InvertedElement, "tet " + std::to_string(t) + " is inverted (volume " + std::to_string(double(V)) +
-                                                   " m^3); tets must be positively oriented"};
+      return Error{ErrorCode::InvertedElement,
+                   "tet " + std::to_string(t) + " is inverted (volume " + std::to_string(double(V)) + " m^3); tets must be positively oriented"};
     e.volume(t) = V;
     const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor> inv = Dm.inverse();
     e.rest_inverse.row(t) = Eigen::Map<const Eigen::Matrix<Scalar, 1, 9>>(inv.data());

@@ -26,20 +26,20 @@ namespace fracture {
 /// out-of-range index are left out of those counts; so are collapsed faces (a repeated vertex
 /// after welding), which have no edges of their own.
 struct SurfaceReport {
-  int vertices = 0;               ///< #V of the input
-  int faces = 0;                  ///< #F of the input
-  int non_finite_vertices = 0;    ///< vertices with a NaN or Inf coordinate
-  int out_of_range_indices = 0;   ///< face indices outside [0, #V)
-  int degenerate_faces = 0;       ///< collapsed faces plus faces of zero area (|cross| <= 1e-12 L^2)
-  int collapsed_faces = 0;        ///< of those, faces with a repeated vertex (after welding)
-  int duplicate_vertices = 0;     ///< vertices at exactly the position of a lower-numbered one
-  int unreferenced_vertices = 0;  ///< welded vertices used by no in-range face
-  int boundary_edges = 0;         ///< edges used by one face (holes)
-  int unwelded_boundary_edges = 0;  ///< the same count before welding (seams of duplicated vertices included)
-  int non_manifold_edges = 0;     ///< edges used by three or more faces
-  int inconsistent_edges = 0;     ///< edges that both their faces traverse in the same direction
-  int components = 0;             ///< edge-connected components of faces
-  double volume = 0;              ///< enclosed signed volume (m^3), positive when outward; meaningful when closed
+  int vertices = 0;                                  ///< #V of the input
+  int faces = 0;                                     ///< #F of the input
+  int non_finite_vertices = 0;                       ///< vertices with a NaN or Inf coordinate
+  int out_of_range_indices = 0;                      ///< face indices outside [0, #V)
+  int degenerate_faces = 0;                          ///< collapsed faces plus faces of zero area (|cross| <= 1e-12 L^2)
+  int collapsed_faces = 0;                           ///< of those, faces with a repeated vertex (after welding)
+  int duplicate_vertices = 0;                        ///< vertices at exactly the position of a lower-numbered one
+  int unreferenced_vertices = 0;                     ///< welded vertices used by no in-range face
+  int boundary_edges = 0;                            ///< edges used by one face (holes)
+  int unwelded_boundary_edges = 0;                   ///< the same count before welding (seams of duplicated vertices included)
+  int non_manifold_edges = 0;                        ///< edges used by three or more faces
+  int inconsistent_edges = 0;                        ///< edges that both their faces traverse in the same direction
+  int components = 0;                                ///< edge-connected components of faces
+  double volume = 0;                                 ///< enclosed signed volume (m^3), positive when outward; meaningful when closed
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< bounding-box size of the referenced vertices (m)
 
   // First offenders, for messages (input indices; edges as welded vertex pairs; -1 when none).
@@ -163,9 +163,7 @@ SurfaceAnalysis analyze_surface(const TriMesh<Scalar>& mesh) {
     const V a = vertex(w[0]) - center, b = vertex(w[1]) - center, c = vertex(w[2]) - center;
     r.volume += a.dot(b.cross(c)) / 6.0;
   }
-  std::sort(edges.begin(), edges.end(), [](const EdgeRef& x, const EdgeRef& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  std::sort(edges.begin(), edges.end(), [](const EdgeRef& x, const EdgeRef& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
   DisjointSets sets(nf);
   for (size_t i = 0; i < edges.size();) {
     size_t j = i + 1;
@@ -204,9 +202,7 @@ SurfaceAnalysis analyze_surface(const TriMesh<Scalar>& mesh) {
   return out;
 }
 
-inline std::string edge_string(const std::array<int, 2>& e) {
-  return "(" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + ")";
-}
+inline std::string edge_string(const std::array<int, 2>& e) { return "(" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + ")"; }
 
 }  // namespace detail
 
@@ -244,40 +240,34 @@ SurfaceReport check_surface(const TriMesh<Scalar>& mesh) {
 /// @param source  name of the surface (file) for messages
 /// @param report  optional; filled with check_surface's counts for the input
 template <class Scalar>
-Result<TriMesh<Scalar>> prepare_closed_surface(const TriMesh<Scalar>& mesh, const std::string& source,
-                                               SurfaceReport* report = nullptr) {
+Result<TriMesh<Scalar>> prepare_closed_surface(const TriMesh<Scalar>& mesh, const std::string& source, SurfaceReport* report = nullptr) {
   const std::string name = detail::source_name(source, "surface");
   try {
     detail::SurfaceAnalysis a = detail::analyze_surface(mesh);
     const SurfaceReport& r = a.report;
     if (report) *report = r;
     auto n = [](int v) { return std::to_string(v); };
-    if (r.faces == 0)
-      return Error{source.empty() ? ErrorCode::InvalidArgument : ErrorCode::EmptyFile, name + " has no faces"};
+    if (r.faces == 0) return Error{source.empty() ? ErrorCode::InvalidArgument : ErrorCode::EmptyFile, name + " has no faces"};
     if (mesh.tags.size() != 0 && mesh.tags.size() != r.faces)
-      return Error{ErrorCode::InvalidArgument, name + ": " + n(static_cast<int>(mesh.tags.size())) + " tags for " +
-                                                   n(r.faces) + " faces"};
+      return Error{ErrorCode::InvalidArgument, name + ": " + n(static_cast<int>(mesh.tags.size())) + " tags for " + n(r.faces) + " faces"};
     if (r.non_finite_vertices > 0)
-      return Error{ErrorCode::NonFiniteValue, name + ": " + n(r.non_finite_vertices) +
-                                                  " vertex(es) with NaN or Inf coordinates; first: vertex " +
-                                                  n(r.first_non_finite_vertex)};
+      return Error{ErrorCode::NonFiniteValue,
+                   name + ": " + n(r.non_finite_vertices) + " vertex(es) with NaN or Inf coordinates; first: vertex " + n(r.first_non_finite_vertex)};
     if (r.out_of_range_indices > 0)
-      return Error{ErrorCode::IndexOutOfRange, name + ": " + n(r.out_of_range_indices) + " face index(es) outside [0, " +
-                                                   n(r.vertices) + "); first in face " + n(r.first_out_of_range_face)};
+      return Error{ErrorCode::IndexOutOfRange, name + ": " + n(r.out_of_range_indices) + " face index(es) outside [0, " + n(r.vertices) +
+                                                   "); first in face " + n(r.first_out_of_range_face)};
     if (r.degenerate_faces == r.faces)
-      return Error{ErrorCode::DegenerateElement,
-                   name + ": all " + n(r.faces) + " faces are degenerate (zero area or a repeated vertex)"};
+      return Error{ErrorCode::DegenerateElement, name + ": all " + n(r.faces) + " faces are degenerate (zero area or a repeated vertex)"};
     if (r.non_manifold_edges > 0)
       return Error{ErrorCode::NonManifold, name + " is non-manifold: " + n(r.non_manifold_edges) +
                                                " edge(s) shared by three or more faces; first: edge " +
                                                detail::edge_string(r.first_non_manifold_edge)};
     if (r.boundary_edges > 0)
-      return Error{ErrorCode::OpenSurface,
-                   name + " is open: " + n(r.boundary_edges) + " boundary edges (holes)" +
-                       (r.unwelded_boundary_edges != r.boundary_edges
-                            ? " after welding duplicated vertices (" + n(r.unwelded_boundary_edges) + " before)"
-                            : std::string()) +
-                       "; first: edge " + detail::edge_string(r.first_boundary_edge)};
+      return Error{ErrorCode::OpenSurface, name + " is open: " + n(r.boundary_edges) + " boundary edges (holes)" +
+                                               (r.unwelded_boundary_edges != r.boundary_edges
+                                                    ? " after welding duplicated vertices (" + n(r.unwelded_boundary_edges) + " before)"
+                                                    : std::string()) +
+                                               "; first: edge " + detail::edge_string(r.first_boundary_edge)};
     if (r.inconsistent_edges > 0)
       return Error{ErrorCode::NonManifold, name + " is inconsistently oriented: " + n(r.inconsistent_edges) +
                                                " edge(s) traversed in the same direction by both faces; first: edge " +
@@ -285,8 +275,7 @@ Result<TriMesh<Scalar>> prepare_closed_surface(const TriMesh<Scalar>& mesh, cons
     const double diagonal = r.extent.norm();
     if (!(r.extent.minCoeff() > 0) || !(std::abs(r.volume) > 1e-9 * diagonal * diagonal * diagonal)) {
       char buf[160];
-      std::snprintf(buf, sizeof(buf), ": volume %.3g m^3, bounding box %.3g x %.3g x %.3g m", r.volume, r.extent.x(),
-                    r.extent.y(), r.extent.z());
+      std::snprintf(buf, sizeof(buf), ": volume %.3g m^3, bounding box %.3g x %.3g x %.3g m", r.volume, r.extent.x(), r.extent.y(), r.extent.z());
       return Error{ErrorCode::FlatSurface, name + " encloses no volume" + buf};
     }
 
@@ -312,8 +301,7 @@ Result<TriMesh<Scalar>> prepare_closed_surface(const TriMesh<Scalar>& mesh, cons
     const bool flip = r.volume < 0;
     for (int f = 0, g = 0; f < nf; ++f) {
       if (!a.face_kept[static_cast<size_t>(f)]) continue;
-      for (int k = 0; k < 3; ++k)
-        out.faces(g, k) = new_index[static_cast<size_t>(a.weld[static_cast<size_t>(mesh.faces(f, k))])];
+      for (int k = 0; k < 3; ++k) out.faces(g, k) = new_index[static_cast<size_t>(a.weld[static_cast<size_t>(mesh.faces(f, k))])];
       if (flip) std::swap(out.faces(g, 1), out.faces(g, 2));
       if (tagged) out.tags(g) = mesh.tags(f);
       ++g;

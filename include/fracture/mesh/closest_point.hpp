@@ -147,8 +147,7 @@ class ClosestPointTree {
       return surface_.vertices(surface_.faces(f, 0), axis) + surface_.vertices(surface_.faces(f, 1), axis) +
              surface_.vertices(surface_.faces(f, 2), axis);
     };
-    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                     [&](int a, int b) { return centroid(a) < centroid(b); });
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int a, int b) { return centroid(a) < centroid(b); });
     const int left = static_cast<int>(nodes_.size());
     nodes_.emplace_back();
     nodes_.emplace_back();

@@ -61,16 +61,14 @@ class GmshReader {
     if (!in_.next_line(tok_)) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' ends inside $MeshFormat"};
     if (tok_.size() < 3) return parse_error(path_, in_.line(), "expected <version> <file-type> <data-size>");
     const std::string version(tok_[0]);
-    if (tok_[1] != "0")
-      return Error{ErrorCode::UnsupportedFormat,
-                   "'" + path_ + "' is a binary MSH file; only ASCII MSH 2.2 and 4.1 are supported"};
+    if (tok_[1] != "0") return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' is a binary MSH file; only ASCII MSH 2.2 and 4.1 are supported"};
     if (version == "2" || version == "2.0" || version == "2.1" || version == "2.2") {
       v4_ = false;
     } else if (version == "4.1") {
       v4_ = true;
     } else {
-      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': MSH version " + version +
-                                                     " is not supported (ASCII MSH 2.2 and 4.1 are; re-save from Gmsh)"};
+      return Error{ErrorCode::UnsupportedFormat,
+                   "'" + path_ + "': MSH version " + version + " is not supported (ASCII MSH 2.2 and 4.1 are; re-save from Gmsh)"};
     }
     if (Status s = expect_end("$EndMeshFormat"); !s) return s.error();
 
@@ -90,8 +88,8 @@ class GmshReader {
         bool closed = false;
         while (!closed && in_.next_line(tok_)) closed = tok_[0] == end;
         if (!closed)
-          return Error{ErrorCode::TruncatedFile, "'" + path_ + "' is truncated: section " + std::string(name) +
-                                                     " opened on line " + std::to_string(start) + " is not closed"};
+          return Error{ErrorCode::TruncatedFile,
+                       "'" + path_ + "' is truncated: section " + std::string(name) + " opened on line " + std::to_string(start) + " is not closed"};
       } else {
         return parse_error(path_, in_.line(), "unexpected '" + std::string(name) + "' outside any section");
       }
@@ -100,8 +98,7 @@ class GmshReader {
     if (!have_elements) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' has no $Elements section"};
 
     TetMesh<double>::Nodes nodes(static_cast<Eigen::Index>(coords_.size() / 3), 3);
-    for (size_t i = 0; i < coords_.size(); ++i)
-      nodes(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = coords_[i];
+    for (size_t i = 0; i < coords_.size(); ++i) nodes(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = coords_[i];
     TetMesh<double>::Tets tets(static_cast<Eigen::Index>(tet_nodes_.size() / 4), 4);
     int missing = 0;
     size_t first_missing = 0;
@@ -114,10 +111,9 @@ class GmshReader {
       tets(static_cast<Eigen::Index>(i / 4), static_cast<Eigen::Index>(i % 4)) = it->second;
     }
     if (missing > 0)
-      return Error{ErrorCode::IndexOutOfRange,
-                   "'" + path_ + "' line " + std::to_string(tet_lines_[first_missing / 4]) + ": tetrahedron references node " +
-                       std::to_string(tet_nodes_[first_missing]) + ", which is not in $Nodes (" +
-                       std::to_string(missing) + " such reference(s))"};
+      return Error{ErrorCode::IndexOutOfRange, "'" + path_ + "' line " + std::to_string(tet_lines_[first_missing / 4]) +
+                                                   ": tetrahedron references node " + std::to_string(tet_nodes_[first_missing]) +
+                                                   ", which is not in $Nodes (" + std::to_string(missing) + " such reference(s))"};
     return make_tet_mesh<double>(std::move(nodes), std::move(tets), report, path_);
   }
 
@@ -126,34 +122,30 @@ class GmshReader {
   Status record(const char* section, long long count, long long done, const char* what) {
     if (!in_.next_line(tok_)) return truncated_error(path_, count, what, done);
     if (tok_[0].size() > 0 && tok_[0][0] == '$')
-      return Error{ErrorCode::TruncatedFile, "'" + path_ + "' line " + std::to_string(in_.line()) + ": " + section +
-                                                 " announces " + std::to_string(count) + " " + what + " but " +
-                                                 std::string(tok_[0]) + " comes after " + std::to_string(done)};
+      return Error{ErrorCode::TruncatedFile, "'" + path_ + "' line " + std::to_string(in_.line()) + ": " + section + " announces " +
+                                                 std::to_string(count) + " " + what + " but " + std::string(tok_[0]) + " comes after " +
+                                                 std::to_string(done)};
     return {};
   }
 
   Status expect_end(const char* end) {
-    if (!in_.next_line(tok_))
-      return Error{ErrorCode::TruncatedFile, "'" + path_ + "' is truncated: " + std::string(end) + " is missing"};
+    if (!in_.next_line(tok_)) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' is truncated: " + std::string(end) + " is missing"};
     if (tok_[0] != end)
-      return parse_error(path_, in_.line(), "expected " + std::string(end) + ", found '" + std::string(tok_[0]) +
-                                                "' (more records than announced?)");
+      return parse_error(path_, in_.line(), "expected " + std::string(end) + ", found '" + std::string(tok_[0]) + "' (more records than announced?)");
     return {};
   }
 
   Status integers(size_t n, long long* out, const char* what) {
     if (tok_.size() < n) return parse_error(path_, in_.line(), std::string("expected ") + what);
     for (size_t i = 0; i < n; ++i)
-      if (!parse_int(tok_[i], out[i]))
-        return parse_error(path_, in_.line(), "cannot parse '" + std::string(tok_[i]) + "' in " + what);
+      if (!parse_int(tok_[i], out[i])) return parse_error(path_, in_.line(), "cannot parse '" + std::string(tok_[i]) + "' in " + what);
     return {};
   }
 
   Status add_node(long long tag, const std::string_view* xyz) {
     double p[3];
     for (int k = 0; k < 3; ++k)
-      if (!parse_double(xyz[k], p[k]))
-        return parse_error(path_, in_.line(), "cannot parse coordinate '" + std::string(xyz[k]) + "'");
+      if (!parse_double(xyz[k], p[k])) return parse_error(path_, in_.line(), "cannot parse coordinate '" + std::string(xyz[k]) + "'");
     if (!index_of_.emplace(tag, static_cast<int>(coords_.size() / 3)).second)
       return parse_error(path_, in_.line(), "node tag " + std::to_string(tag) + " appears twice");
     coords_.insert(coords_.end(), p, p + 3);
@@ -163,8 +155,7 @@ class GmshReader {
   Status add_tet(const std::string_view* nodes) {
     for (int k = 0; k < 4; ++k) {
       long long tag = 0;
-      if (!parse_int(nodes[k], tag))
-        return parse_error(path_, in_.line(), "cannot parse node tag '" + std::string(nodes[k]) + "'");
+      if (!parse_int(nodes[k], tag)) return parse_error(path_, in_.line(), "cannot parse node tag '" + std::string(nodes[k]) + "'");
       tet_nodes_.push_back(tag);
     }
     tet_lines_.push_back(in_.line());
@@ -173,9 +164,8 @@ class GmshReader {
 
   Status volume_type_error(long long type) {
     const char* name = gmsh_volume_type_name(type);
-    return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' line " + std::to_string(in_.line()) + ": element type " +
-                                                   std::to_string(type) + " (" + name +
-                                                   "); only linear 4-node tetrahedra (type 4) are supported"};
+    return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' line " + std::to_string(in_.line()) + ": element type " + std::to_string(type) +
+                                                   " (" + name + "); only linear 4-node tetrahedra (type 4) are supported"};
   }
 
   // MSH 2.2: "<#nodes>", then "<tag> <x> <y> <z>".
@@ -208,8 +198,7 @@ class GmshReader {
       const long long type = head[1], ntags = head[2];
       if (type == kGmshTet) {
         if (ntags < 0 || ntags > 1000 || tok_.size() != static_cast<size_t>(3 + ntags + 4))
-          return parse_error(path_, in_.line(), "a 4-node tetrahedron needs 3 + #tags + 4 values, found " +
-                                                    std::to_string(tok_.size()));
+          return parse_error(path_, in_.line(), "a 4-node tetrahedron needs 3 + #tags + 4 values, found " + std::to_string(tok_.size()));
         if (Status s = add_tet(&tok_[static_cast<size_t>(3 + ntags)]); !s) return s;
       } else if (gmsh_volume_type_name(type)) {
         return volume_type_error(type);
@@ -236,8 +225,7 @@ class GmshReader {
       if (Status s = integers(4, block, "<dim> <entity> <parametric> <#nodes in block>"); !s) return s;
       const long long dim = block[0], parametric = block[2], n = block[3];
       if (Status s = check_count(path_, in_.line(), n, "nodes", in_.remaining(), 8); !s) return s;
-      if (n > count - done)
-        return parse_error(path_, in_.line(), "node blocks hold more than the " + std::to_string(count) + " nodes announced");
+      if (n > count - done) return parse_error(path_, in_.line(), "node blocks hold more than the " + std::to_string(count) + " nodes announced");
       tags.assign(static_cast<size_t>(n), 0);
       for (long long i = 0; i < n; ++i) {
         if (Status s = record("$Nodes", count, done + i, "node tags"); !s) return s;
@@ -248,14 +236,12 @@ class GmshReader {
       for (long long i = 0; i < n; ++i) {
         if (Status s = record("$Nodes", count, done + i, "node coordinates"); !s) return s;
         if (tok_.size() != values)
-          return parse_error(path_, in_.line(), "expected " + std::to_string(values) + " coordinates, found " +
-                                                    std::to_string(tok_.size()));
+          return parse_error(path_, in_.line(), "expected " + std::to_string(values) + " coordinates, found " + std::to_string(tok_.size()));
         if (Status s = add_node(tags[static_cast<size_t>(i)], &tok_[0]); !s) return s;
       }
       done += n;
     }
-    if (done != count)
-      return truncated_error(path_, count, "nodes", done);
+    if (done != count) return truncated_error(path_, count, "nodes", done);
     return expect_end("$EndNodes");
   }
 
@@ -276,13 +262,11 @@ class GmshReader {
       const long long dim = block[0], type = block[2], n = block[3];
       if (Status s = check_count(path_, in_.line(), n, "elements", in_.remaining(), 4); !s) return s;
       if (n > count - done)
-        return parse_error(path_, in_.line(),
-                           "element blocks hold more than the " + std::to_string(count) + " elements announced");
+        return parse_error(path_, in_.line(), "element blocks hold more than the " + std::to_string(count) + " elements announced");
       if (type != kGmshTet && (dim == 3 || gmsh_volume_type_name(type)) && n > 0) {
         if (!gmsh_volume_type_name(type))
-          return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' line " + std::to_string(in_.line()) +
-                                                         ": volume element type " + std::to_string(type) +
-                                                         "; only linear 4-node tetrahedra (type 4) are supported"};
+          return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' line " + std::to_string(in_.line()) + ": volume element type " +
+                                                         std::to_string(type) + "; only linear 4-node tetrahedra (type 4) are supported"};
         return volume_type_error(type);
       }
       for (long long i = 0; i < n; ++i) {
@@ -301,10 +285,10 @@ class GmshReader {
   TextCursor in_;
   std::vector<std::string_view> tok_;
   bool v4_ = false;
-  std::vector<double> coords_;                      // 3 per node, in file order
-  std::unordered_map<long long, int> index_of_;     // node tag -> row (tags may be sparse)
-  std::vector<long long> tet_nodes_;                // 4 node tags per tet
-  std::vector<int> tet_lines_;                      // line of each tet, for messages
+  std::vector<double> coords_;                   // 3 per node, in file order
+  std::unordered_map<long long, int> index_of_;  // node tag -> row (tags may be sparse)
+  std::vector<long long> tet_nodes_;             // 4 node tags per tet
+  std::vector<int> tet_lines_;                   // line of each tet, for messages
 };
 
 }  // namespace detail
@@ -344,9 +328,8 @@ Status write_gmsh(const std::string& path, const TetMesh<Scalar>& mesh, GmshVers
     for (int e = 0; e < t; ++e)
       for (int k = 0; k < 4; ++k)
         if (mesh.tets(e, k) < 0 || mesh.tets(e, k) >= n)
-          return Status(ErrorCode::InvalidArgument, "write_gmsh '" + path + "': tet " + std::to_string(e) +
-                                                        " references node " + std::to_string(mesh.tets(e, k)) + " of " +
-                                                        std::to_string(n));
+          return Status(ErrorCode::InvalidArgument, "write_gmsh '" + path + "': tet " + std::to_string(e) + " references node " +
+                                                        std::to_string(mesh.tets(e, k)) + " of " + std::to_string(n));
     const bool v4 = version == GmshVersion::V41;
     const std::string sn = std::to_string(n), st = std::to_string(t);
     std::string out;

@@ -62,8 +62,7 @@ inline Status scan_obj(const std::string& path, const std::string& text, std::st
       if (tok.size() < 4) return parse_error(path, cursor.line(), "vertex with fewer than 3 coordinates");
       for (size_t k = 1; k < 4; ++k) {
         double x = 0;
-        if (!parse_double(tok[k], x))
-          return parse_error(path, cursor.line(), "cannot parse vertex coordinate '" + std::string(tok[k]) + "'");
+        if (!parse_double(tok[k], x)) return parse_error(path, cursor.line(), "cannot parse vertex coordinate '" + std::string(tok[k]) + "'");
         if (!std::isfinite(x)) {
           if (non_finite == 0) first_non_finite_line = cursor.line();
           ++non_finite;
@@ -79,8 +78,7 @@ inline Status scan_obj(const std::string& path, const std::string& text, std::st
         long long index = 0;
         const std::string_view v = tok[k].substr(0, tok[k].find('/'));
         parts.push_back(v);
-        if (!parse_int(v, index))
-          return parse_error(path, cursor.line(), "cannot parse face vertex '" + std::string(tok[k]) + "'");
+        if (!parse_int(v, index)) return parse_error(path, cursor.line(), "cannot parse face vertex '" + std::string(tok[k]) + "'");
         if (index == 0) return parse_error(path, cursor.line(), "face vertex index 0 (OBJ indices start at 1)");
         if (index < 0 && vertices + index < 0) note_bad({cursor.line(), index});
         if (index > vertices) forward.push_back({cursor.line(), index});
@@ -92,12 +90,10 @@ inline Status scan_obj(const std::string& path, const std::string& text, std::st
     if (ref.index > vertices) note_bad(ref);
   if (non_finite > 0)
     return Error{ErrorCode::NonFiniteValue, "'" + path + "': " + std::to_string(non_finite) +
-                                                " vertex(es) with NaN or Inf coordinates; first on line " +
-                                                std::to_string(first_non_finite_line)};
+                                                " vertex(es) with NaN or Inf coordinates; first on line " + std::to_string(first_non_finite_line)};
   if (bad > 0)
-    return Error{ErrorCode::IndexOutOfRange, "'" + path + "': " + std::to_string(bad) +
-                                                 " face vertex reference(s) outside the " + std::to_string(vertices) +
-                                                 " vertices; first on line " + std::to_string(first_bad.line) +
+    return Error{ErrorCode::IndexOutOfRange, "'" + path + "': " + std::to_string(bad) + " face vertex reference(s) outside the " +
+                                                 std::to_string(vertices) + " vertices; first on line " + std::to_string(first_bad.line) +
                                                  " (index " + std::to_string(first_bad.index) + ")"};
   return {};
 }
@@ -134,9 +130,8 @@ inline Result<TriMesh<double>> parse_obj_impl(const std::string& path, const std
     if (!mesh.vertices.row(static_cast<Eigen::Index>(i)).allFinite() && non_finite++ == 0) first = static_cast<int>(i);
   }
   if (non_finite > 0)  // finite in the text but beyond float range
-    return Error{ErrorCode::NonFiniteValue, "'" + path + "': " + std::to_string(non_finite) +
-                                                " vertex(es) overflow float precision; first: vertex " +
-                                                std::to_string(first)};
+    return Error{ErrorCode::NonFiniteValue,
+                 "'" + path + "': " + std::to_string(non_finite) + " vertex(es) overflow float precision; first: vertex " + std::to_string(first)};
   mesh.faces.resize(static_cast<Eigen::Index>(nf), 3);
   if (tagged) mesh.tags.resize(static_cast<Eigen::Index>(nf));
   Eigen::Index f = 0;
@@ -146,9 +141,8 @@ inline Result<TriMesh<double>> parse_obj_impl(const std::string& path, const std
       for (size_t k = 0; k < 3; ++k) {
         const int v = shape.mesh.indices[t + k].vertex_index;
         if (v < 0 || static_cast<size_t>(v) >= nv)  // scan_obj makes this unreachable; never trust it blindly
-          return Error{ErrorCode::IndexOutOfRange, "'" + path + "': face " + std::to_string(f) +
-                                                       " references vertex " + std::to_string(v + 1) + " of " +
-                                                       std::to_string(nv)};
+          return Error{ErrorCode::IndexOutOfRange,
+                       "'" + path + "': face " + std::to_string(f) + " references vertex " + std::to_string(v + 1) + " of " + std::to_string(nv)};
         mesh.faces(f, static_cast<Eigen::Index>(k)) = v;
       }
       if (tagged) mesh.tags(f) = tag;
@@ -208,17 +202,15 @@ Status write_obj(const std::string& path, const TriMesh<Scalar>& mesh) {
     const int nv = mesh.num_vertices(), nf = mesh.num_faces();
     const bool tagged = mesh.tags.size() != 0;
     if (tagged && mesh.tags.size() != nf)
-      return Status(ErrorCode::InvalidArgument, "write_obj '" + path + "': " + std::to_string(mesh.tags.size()) +
-                                                    " tags for " + std::to_string(nf) + " faces");
+      return Status(ErrorCode::InvalidArgument,
+                    "write_obj '" + path + "': " + std::to_string(mesh.tags.size()) + " tags for " + std::to_string(nf) + " faces");
     for (int f = 0; f < nf; ++f) {
       for (int k = 0; k < 3; ++k)
         if (mesh.faces(f, k) < 0 || mesh.faces(f, k) >= nv)
-          return Status(ErrorCode::InvalidArgument, "write_obj '" + path + "': face " + std::to_string(f) +
-                                                        " references vertex " + std::to_string(mesh.faces(f, k)) +
-                                                        " of " + std::to_string(nv));
+          return Status(ErrorCode::InvalidArgument, "write_obj '" + path + "': face " + std::to_string(f) + " references vertex " +
+                                                        std::to_string(mesh.faces(f, k)) + " of " + std::to_string(nv));
       if (tagged && mesh.tags(f) != TriMesh<Scalar>::kSurfaceTag && mesh.tags(f) != TriMesh<Scalar>::kCrackTag)
-        return Status(ErrorCode::InvalidArgument, "write_obj '" + path + "': face " + std::to_string(f) +
-                                                      " has tag " + std::to_string(mesh.tags(f)) +
+        return Status(ErrorCode::InvalidArgument, "write_obj '" + path + "': face " + std::to_string(f) + " has tag " + std::to_string(mesh.tags(f)) +
                                                       ", neither kSurfaceTag nor kCrackTag");
     }
     std::string out;

@@ -21,8 +21,7 @@ namespace detail {
 inline std::string tetgen_base(const std::string& path) {
   for (const char* ext : {".node", ".ele"}) {
     const std::string e(ext);
-    if (path.size() > e.size() && to_lower(path.substr(path.size() - e.size())) == e)
-      return path.substr(0, path.size() - e.size());
+    if (path.size() > e.size() && to_lower(path.substr(path.size() - e.size())) == e) return path.substr(0, path.size() - e.size());
   }
   return path;
 }
@@ -30,8 +29,7 @@ inline std::string tetgen_base(const std::string& path) {
 // Parses the texts of X.node and X.ele (`base` = X names them in messages). The .ele text is
 // asked for only once the .node text has parsed (`ele_text()` returns it, or the error reading it).
 template <class EleText>
-Result<TetMesh<double>> parse_tetgen_impl(const std::string& base, const std::string& node_text, EleText&& ele_text,
-                                          TetMeshReport* report) {
+Result<TetMesh<double>> parse_tetgen_impl(const std::string& base, const std::string& node_text, EleText&& ele_text, TetMeshReport* report) {
   const std::string node_path = base + ".node", ele_path = base + ".ele";
   std::vector<std::string_view> tok;
 
@@ -42,24 +40,19 @@ Result<TetMesh<double>> parse_tetgen_impl(const std::string& base, const std::st
   long long count = 0, dim = 3, attributes = 0, markers = 0;
   if (!parse_int(tok[0], count)) return parse_error(node_path, nodes_in.line(), "expected the number of points");
   if ((tok.size() > 1 && !parse_int(tok[1], dim)) || (tok.size() > 2 && !parse_int(tok[2], attributes)) ||
-      (tok.size() > 3 && !parse_int(tok[3], markers)) || attributes < 0 || attributes > 1000000 || markers < 0 ||
-      markers > 1)
-    return parse_error(node_path, nodes_in.line(),
-                       "malformed header (expected <#points> <dimension> <#attributes> <#boundary markers>)");
+      (tok.size() > 3 && !parse_int(tok[3], markers)) || attributes < 0 || attributes > 1000000 || markers < 0 || markers > 1)
+    return parse_error(node_path, nodes_in.line(), "malformed header (expected <#points> <dimension> <#attributes> <#boundary markers>)");
   if (dim != 3)
-    return Error{ErrorCode::UnsupportedFormat, "'" + node_path + "': dimension " + std::to_string(dim) +
-                                                   " (only 3D meshes are supported)"};
+    return Error{ErrorCode::UnsupportedFormat, "'" + node_path + "': dimension " + std::to_string(dim) + " (only 3D meshes are supported)"};
   if (count == 0) return Error{ErrorCode::EmptyFile, "'" + node_path + "' announces 0 points"};
-  if (Status s = check_count(node_path, nodes_in.line(), count, "points", nodes_in.remaining(), 8); !s)
-    return s.error();
+  if (Status s = check_count(node_path, nodes_in.line(), count, "points", nodes_in.remaining(), 8); !s) return s.error();
   const size_t fields = static_cast<size_t>(4 + attributes + markers);
   TetMesh<double>::Nodes nodes(count, 3);
   long long first_number = 0;
   for (long long i = 0; i < count; ++i) {
     if (!nodes_in.next_line(tok)) return truncated_error(node_path, count, "points", i);
     if (tok.size() < fields)
-      return parse_error(node_path, nodes_in.line(),
-                         "expected " + std::to_string(fields) + " values, found " + std::to_string(tok.size()));
+      return parse_error(node_path, nodes_in.line(), "expected " + std::to_string(fields) + " values, found " + std::to_string(tok.size()));
     long long number = 0;
     if (!parse_int(tok[0], number)) return parse_error(node_path, nodes_in.line(), "expected a point number");
     if (i == 0) {
@@ -83,23 +76,20 @@ Result<TetMesh<double>> parse_tetgen_impl(const std::string& base, const std::st
   TextCursor tets_in(ele.value(), '#');
   if (!tets_in.next_line(tok)) return Error{ErrorCode::EmptyFile, "'" + ele_path + "' holds no data"};
   long long tet_count = 0, per_tet = 4, regions = 0;
-  if (!parse_int(tok[0], tet_count) || (tok.size() > 1 && !parse_int(tok[1], per_tet)) ||
-      (tok.size() > 2 && !parse_int(tok[2], regions)) || regions < 0 || regions > 1000000)
+  if (!parse_int(tok[0], tet_count) || (tok.size() > 1 && !parse_int(tok[1], per_tet)) || (tok.size() > 2 && !parse_int(tok[2], regions)) ||
+      regions < 0 || regions > 1000000)
     return parse_error(ele_path, tets_in.line(), "malformed header (expected <#tets> <nodes per tet> <#attributes>)");
   if (per_tet != 4)
-    return Error{ErrorCode::UnsupportedFormat,
-                 "'" + ele_path + "': " + std::to_string(per_tet) + "-node tetrahedra" +
-                     (per_tet == 10 ? std::string(" (second order)") : std::string()) +
-                     "; only linear 4-node tetrahedra are supported"};
+    return Error{ErrorCode::UnsupportedFormat, "'" + ele_path + "': " + std::to_string(per_tet) + "-node tetrahedra" +
+                                                   (per_tet == 10 ? std::string(" (second order)") : std::string()) +
+                                                   "; only linear 4-node tetrahedra are supported"};
   if (tet_count == 0) return Error{ErrorCode::EmptyFile, "'" + ele_path + "' announces 0 tetrahedra"};
-  if (Status s = check_count(ele_path, tets_in.line(), tet_count, "tetrahedra", tets_in.remaining(), 10); !s)
-    return s.error();
+  if (Status s = check_count(ele_path, tets_in.line(), tet_count, "tetrahedra", tets_in.remaining(), 10); !s) return s.error();
   TetMesh<double>::Tets tets(tet_count, 4);
   for (long long t = 0; t < tet_count; ++t) {
     if (!tets_in.next_line(tok)) return truncated_error(ele_path, tet_count, "tetrahedra", t);
     if (tok.size() < static_cast<size_t>(5 + regions))
-      return parse_error(ele_path, tets_in.line(),
-                         "expected " + std::to_string(5 + regions) + " values, found " + std::to_string(tok.size()));
+      return parse_error(ele_path, tets_in.line(), "expected " + std::to_string(5 + regions) + " values, found " + std::to_string(tok.size()));
     long long number = 0;
     if (!parse_int(tok[0], number)) return parse_error(ele_path, tets_in.line(), "expected a tetrahedron number");
     for (int k = 0; k < 4; ++k) {
@@ -118,11 +108,14 @@ inline Result<TetMesh<double>> read_tetgen_impl(const std::string& path, TetMesh
   const std::string base = tetgen_base(path);
   std::string node_text;
   if (Status s = read_text_file(base + ".node", node_text); !s) return s.error();
-  return parse_tetgen_impl(base, node_text, [&]() -> Result<std::string> {
-    std::string text;
-    if (Status s = read_text_file(base + ".ele", text); !s) return s.error();
-    return text;
-  }, report);
+  return parse_tetgen_impl(
+      base, node_text,
+      [&]() -> Result<std::string> {
+        std::string text;
+        if (Status s = read_text_file(base + ".ele", text); !s) return s.error();
+        return text;
+      },
+      report);
 }
 
 }  // namespace detail
@@ -148,10 +141,11 @@ inline Result<TetMesh<double>> read_tetgen(const std::string& path, TetMeshRepor
 
 /// Parses a TetGen mesh held in memory (the texts of X.node and X.ele); `base` names it in
 /// messages. Same format, checks and errors as read_tetgen (for fuzzing and embedded meshes).
-inline Result<TetMesh<double>> parse_tetgen(const std::string& node_text, const std::string& ele_text,
-                                            TetMeshReport* report = nullptr, const std::string& base = "TetGen text") {
+inline Result<TetMesh<double>> parse_tetgen(const std::string& node_text, const std::string& ele_text, TetMeshReport* report = nullptr,
+                                            const std::string& base = "TetGen text") {
   try {
-    return detail::parse_tetgen_impl(base, node_text, [&]() -> Result<std::string> { return ele_text; }, report);
+    return detail::parse_tetgen_impl(
+        base, node_text, [&]() -> Result<std::string> { return ele_text; }, report);
   } catch (...) {
     return detail::error_from_exception("parsing '" + base + "'");
   }
@@ -169,9 +163,8 @@ Status write_tetgen(const std::string& base, const TetMesh<Scalar>& mesh) {
     for (int e = 0; e < t; ++e)
       for (int k = 0; k < 4; ++k)
         if (mesh.tets(e, k) < 0 || mesh.tets(e, k) >= n)
-          return Status(ErrorCode::InvalidArgument, "write_tetgen '" + b + "': tet " + std::to_string(e) +
-                                                        " references node " + std::to_string(mesh.tets(e, k)) + " of " +
-                                                        std::to_string(n));
+          return Status(ErrorCode::InvalidArgument, "write_tetgen '" + b + "': tet " + std::to_string(e) + " references node " +
+                                                        std::to_string(mesh.tets(e, k)) + " of " + std::to_string(n));
     std::string out;
     out.reserve(static_cast<size_t>(n) * 64 + 64);
     out += "# fracture tet mesh: <#points> <dimension> <#attributes> <#boundary markers>\n";

@@ -65,8 +65,7 @@ class VtkReader {
     if (!in_.next_raw_line(line)) return Error{ErrorCode::EmptyFile, "'" + path_ + "' is empty"};
     const std::string header = to_lower(line);
     const std::string magic = "# vtk datafile version";
-    if (header.compare(0, magic.size(), magic) != 0)
-      return parse_error(path_, 1, "not a legacy VTK file (expected '# vtk DataFile Version x.x')");
+    if (header.compare(0, magic.size(), magic) != 0) return parse_error(path_, 1, "not a legacy VTK file (expected '# vtk DataFile Version x.x')");
     double version = 0;
     {
       std::string_view v = std::string_view(header).substr(magic.size());
@@ -75,20 +74,18 @@ class VtkReader {
       if (!parse_double(v, version)) return parse_error(path_, 1, "cannot parse the version '" + std::string(v) + "'");
     }
     if (!(version >= 1.0 && version < 6.0))
-      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': legacy VTK version " + std::to_string(version) +
-                                                     " is not supported (1.0 to 5.1 are)"};
+      return Error{ErrorCode::UnsupportedFormat,
+                   "'" + path_ + "': legacy VTK version " + std::to_string(version) + " is not supported (1.0 to 5.1 are)"};
     new_cells_ = version >= 5.0;  // 5.x stores cells as OFFSETS and CONNECTIVITY arrays
     if (!in_.next_raw_line(line)) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' ends after its header"};
     if (!in_.next_line(tok_)) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' ends after its title"};
     const std::string encoding = to_lower(tok_[0]);
-    if (encoding == "binary")
-      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' is a binary VTK file; only ASCII is supported"};
+    if (encoding == "binary") return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "' is a binary VTK file; only ASCII is supported"};
     if (encoding != "ascii") return parse_error(path_, in_.line(), "expected ASCII or BINARY");
     if (!in_.next_line(tok_)) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' ends before DATASET"};
     if (to_lower(tok_[0]) != "dataset" || tok_.size() < 2) return parse_error(path_, in_.line(), "expected DATASET");
     if (to_lower(tok_[1]) != "unstructured_grid")
-      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': DATASET " + std::string(tok_[1]) +
-                                                     "; only UNSTRUCTURED_GRID is supported"};
+      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': DATASET " + std::string(tok_[1]) + "; only UNSTRUCTURED_GRID is supported"};
 
     while (in_.next_line(tok_))
       if (Status s = keyword(); !s) return s.error();
@@ -138,8 +135,7 @@ class VtkReader {
       long long arrays = 0;
       if (Status s = header_count(3, 2, arrays, "field arrays"); !s) return s;
       for (long long a = 0; a < arrays; ++a) {
-        if (!in_.next_line(tok_))
-          return truncated_error(path_, arrays, "arrays in FIELD on line " + std::to_string(line), a);
+        if (!in_.next_line(tok_)) return truncated_error(path_, arrays, "arrays in FIELD on line " + std::to_string(line), a);
         if (to_lower(tok_[0]) == "metadata") {  // belongs to the previous array
           --a;
           std::string_view raw;
@@ -149,8 +145,7 @@ class VtkReader {
         }
         if (to_lower(tok_[0]) == "null_array") continue;
         long long components = 0, tuples = 0;
-        if (tok_.size() < 4 || !parse_int(tok_[1], components) || !parse_int(tok_[2], tuples) || components < 1 ||
-            components > 1024)
+        if (tok_.size() < 4 || !parse_int(tok_[1], components) || !parse_int(tok_[2], tuples) || components < 1 || components > 1024)
           return parse_error(path_, in_.line(), "expected <name> <#components> <#tuples> <type>");
         if (Status s = check_count(path_, in_.line(), tuples, "array tuples", in_.remaining(), 2); !s) return s;
         if (Status s = read_field(std::string(tok_[0]), tuples, static_cast<int>(components), tok_[3]); !s) return s;
@@ -164,8 +159,7 @@ class VtkReader {
     if (key == "scalars") {
       components = 1;
       long long c = 1;
-      if (tok_.size() > 3 && (!parse_int(tok_[3], c) || c < 1 || c > 4))
-        return parse_error(path_, line, "SCALARS takes 1 to 4 components");
+      if (tok_.size() > 3 && (!parse_int(tok_[3], c) || c < 1 || c > 4)) return parse_error(path_, line, "SCALARS takes 1 to 4 components");
       components = static_cast<int>(c);
       lookup = true;
     } else if (key == "vectors" || key == "normals") {
@@ -182,10 +176,9 @@ class VtkReader {
       type_at = 3;
     } else if (key == "color_scalars") {
       long long c = 0;
-      if (tok_.size() < 3 || !parse_int(tok_[2], c) || c < 1 || c > 4)
-        return parse_error(path_, line, "expected COLOR_SCALARS <name> <#values>");
+      if (tok_.size() < 3 || !parse_int(tok_[2], c) || c < 1 || c > 4) return parse_error(path_, line, "expected COLOR_SCALARS <name> <#values>");
       components = static_cast<int>(c);
-      type_at = 0;  // always real in ASCII
+      type_at = 0;                       // always real in ASCII
     } else if (key == "lookup_table") {  // a colour table: <name> <size>, then size RGBA tuples
       long long n = 0;
       if (Status s = header_count(3, 2, n, "lookup table entries"); !s) return s;
@@ -194,10 +187,8 @@ class VtkReader {
     } else {
       return parse_error(path_, line, "unknown keyword '" + std::string(tok_[0]) + "'");
     }
-    if (section_ == Section::Dataset)
-      return parse_error(path_, line, std::string(tok_[0]) + " before CELL_DATA or POINT_DATA");
-    if (tok_.size() < std::max<size_t>(type_at + 1, 2))
-      return parse_error(path_, line, "expected " + std::string(tok_[0]) + " <name> <type>");
+    if (section_ == Section::Dataset) return parse_error(path_, line, std::string(tok_[0]) + " before CELL_DATA or POINT_DATA");
+    if (tok_.size() < std::max<size_t>(type_at + 1, 2)) return parse_error(path_, line, "expected " + std::string(tok_[0]) + " <name> <type>");
     const std::string name(tok_[1]);
     const std::string type = type_at > 0 ? std::string(tok_[type_at]) : std::string("float");
     if (lookup) {  // "LOOKUP_TABLE <name>" follows SCALARS (optional in practice)
@@ -209,8 +200,7 @@ class VtkReader {
   }
 
   Status header_count(size_t tokens, size_t at, long long& n, const char* what) {
-    if (tok_.size() < tokens || !parse_int(tok_[at], n))
-      return parse_error(path_, in_.line(), "expected the number of " + std::string(what));
+    if (tok_.size() < tokens || !parse_int(tok_[at], n)) return parse_error(path_, in_.line(), "expected the number of " + std::string(what));
     return check_count(path_, in_.line(), n, what, in_.remaining(), 2);
   }
 
@@ -218,8 +208,7 @@ class VtkReader {
     VtkField field;
     field.name = std::move(name);
     if (vtk_is_real_type(type)) {
-      if (Status s = read_reals(items, components, field.scalars, ("values of '" + field.name + "'").c_str()); !s)
-        return s;
+      if (Status s = read_reals(items, components, field.scalars, ("values of '" + field.name + "'").c_str()); !s) return s;
     } else {
       if (Status s = read_ints(items, components, field.ints, ("values of '" + field.name + "'").c_str()); !s) return s;
     }
@@ -259,14 +248,12 @@ class VtkReader {
 
   Status read_cells() {
     long long a = 0, b = 0;
-    if (tok_.size() < 3 || !parse_int(tok_[1], a) || !parse_int(tok_[2], b))
-      return parse_error(path_, in_.line(), "expected CELLS <n> <size>");
+    if (tok_.size() < 3 || !parse_int(tok_[1], a) || !parse_int(tok_[2], b)) return parse_error(path_, in_.line(), "expected CELLS <n> <size>");
     if (Status s = check_count(path_, in_.line(), b, "cell values", in_.remaining(), 2); !s) return s;
     if (Status s = check_count(path_, in_.line(), a, "cells", in_.remaining(), 2); !s) return s;
     Eigen::MatrixXi offsets, connectivity;
     if (new_cells_) {  // CELLS <#offsets> <#connectivity>, OFFSETS <type> ..., CONNECTIVITY <type> ...
-      if (!in_.next_line(tok_) || to_lower(tok_[0]) != "offsets")
-        return parse_error(path_, in_.line(), "expected OFFSETS after CELLS (VTK 5)");
+      if (!in_.next_line(tok_) || to_lower(tok_[0]) != "offsets") return parse_error(path_, in_.line(), "expected OFFSETS after CELLS (VTK 5)");
       if (Status s = read_ints(a, 1, offsets, "cell offsets"); !s) return s;
       if (!in_.next_line(tok_) || to_lower(tok_[0]) != "connectivity")
         return parse_error(path_, in_.line(), "expected CONNECTIVITY after OFFSETS (VTK 5)");
@@ -298,16 +285,14 @@ class VtkReader {
         used += 1 + k;
         offsets(static_cast<Eigen::Index>(c + 1), 0) = static_cast<int>(used - (c + 1));
       }
-      if (used != b)
-        return parse_error(path_, in_.line(), "cells hold " + std::to_string(used) + " values, " + std::to_string(b) + " announced");
+      if (used != b) return parse_error(path_, in_.line(), "cells hold " + std::to_string(used) + " values, " + std::to_string(b) + " announced");
     }
     // Every cell must be a 4-node tet (types are checked once CELL_TYPES is read).
     tets_.resize(static_cast<Eigen::Index>(cell_count_), 4);
     for (long long c = 0; c < cell_count_; ++c) {
       const int begin = offsets(static_cast<Eigen::Index>(c)), end = offsets(static_cast<Eigen::Index>(c + 1));
       if (end - begin != 4 || begin < 0 || end > connectivity.rows())
-        return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': cell " + std::to_string(c) + " has " +
-                                                       std::to_string(end - begin) +
+        return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': cell " + std::to_string(c) + " has " + std::to_string(end - begin) +
                                                        " nodes; only tetrahedra (VTK type 10) are supported"};
       for (int k = 0; k < 4; ++k) tets_(static_cast<Eigen::Index>(c), k) = connectivity(begin + k, 0);
     }
@@ -320,27 +305,24 @@ class VtkReader {
     if (!have_cells_) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' has no CELLS"};
     if (!have_types_) return Error{ErrorCode::TruncatedFile, "'" + path_ + "' has no CELL_TYPES"};
     if (cell_types_.rows() != cell_count_)
-      return Error{ErrorCode::ParseError, "'" + path_ + "': " + std::to_string(cell_types_.rows()) + " CELL_TYPES for " +
-                                              std::to_string(cell_count_) + " CELLS"};
+      return Error{ErrorCode::ParseError,
+                   "'" + path_ + "': " + std::to_string(cell_types_.rows()) + " CELL_TYPES for " + std::to_string(cell_count_) + " CELLS"};
     int others = 0, first = -1;
     for (Eigen::Index c = 0; c < cell_types_.rows(); ++c)
       if (cell_types_(c, 0) != kVtkTetra && others++ == 0) first = static_cast<int>(c);
     if (others > 0)
-      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': " + std::to_string(others) +
-                                                     " cell(s) not tetrahedra; first: cell " + std::to_string(first) +
-                                                     " has VTK type " + std::to_string(cell_types_(first, 0)) +
+      return Error{ErrorCode::UnsupportedFormat, "'" + path_ + "': " + std::to_string(others) + " cell(s) not tetrahedra; first: cell " +
+                                                     std::to_string(first) + " has VTK type " + std::to_string(cell_types_(first, 0)) +
                                                      " (only type 10 is supported)"};
     const long long n = points_.rows();
     for (const VtkField& f : cell_fields_)
       if (f.num_items() != cell_count_)
-        return Error{ErrorCode::ParseError, "'" + path_ + "': cell array '" + f.name + "' has " +
-                                                std::to_string(f.num_items()) + " items for " +
+        return Error{ErrorCode::ParseError, "'" + path_ + "': cell array '" + f.name + "' has " + std::to_string(f.num_items()) + " items for " +
                                                 std::to_string(cell_count_) + " cells"};
     for (const VtkField& f : point_fields_)
       if (f.num_items() != n)
-        return Error{ErrorCode::ParseError, "'" + path_ + "': point array '" + f.name + "' has " +
-                                                std::to_string(f.num_items()) + " items for " + std::to_string(n) +
-                                                " points"};
+        return Error{ErrorCode::ParseError, "'" + path_ + "': point array '" + f.name + "' has " + std::to_string(f.num_items()) + " items for " +
+                                                std::to_string(n) + " points"};
 
     TetMesh<double>::Nodes nodes = points_;
     TetMesh<double>::Tets tets = tets_;
@@ -386,20 +368,16 @@ class VtkReader {
   std::vector<VtkField> cell_fields_, point_fields_;
 };
 
-inline Status vtk_append_fields(std::string& out, const std::string& path, const char* section,
-                                const std::vector<VtkField>& fields, int items) {
+inline Status vtk_append_fields(std::string& out, const std::string& path, const char* section, const std::vector<VtkField>& fields, int items) {
   if (fields.empty()) return {};
   for (const VtkField& f : fields) {
     if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos)
-      return Status(ErrorCode::InvalidArgument,
-                    "write_vtk '" + path + "': array name '" + f.name + "' is empty or contains whitespace");
+      return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': array name '" + f.name + "' is empty or contains whitespace");
     if (f.ints.size() > 0 && f.scalars.size() > 0)
-      return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': array '" + f.name +
-                                                    "' has both scalars and ints; set one");
+      return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': array '" + f.name + "' has both scalars and ints; set one");
     if (f.num_items() != items || f.num_components() < 1)
       return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': " + section + " array '" + f.name + "' is " +
-                                                    std::to_string(f.num_items()) + " by " +
-                                                    std::to_string(f.num_components()) + ", expected " +
+                                                    std::to_string(f.num_items()) + " by " + std::to_string(f.num_components()) + ", expected " +
                                                     std::to_string(items) + " rows");
   }
   out += std::string(section) + " " + std::to_string(items) + "\nFIELD FieldData " + std::to_string(fields.size()) + "\n";
@@ -436,8 +414,7 @@ inline Status vtk_append_fields(std::string& out, const std::string& path, const
 /// @param fields  optional; receives the arrays (one item per tet / per node of the result)
 /// @param report  optional; what make_tet_mesh repaired
 /// @return #N by 3 nodes (m), #T by 4 tets
-inline Result<TetMesh<double>> read_vtk(const std::string& path, VtkData* fields = nullptr,
-                                        TetMeshReport* report = nullptr) {
+inline Result<TetMesh<double>> read_vtk(const std::string& path, VtkData* fields = nullptr, TetMeshReport* report = nullptr) {
   try {
     std::string text;
     if (Status s = detail::read_text_file(path, text); !s) return s.error();
@@ -464,9 +441,8 @@ Status write_vtk(const std::string& path, const TetMesh<Scalar>& mesh, const std
     for (int e = 0; e < t; ++e)
       for (int k = 0; k < 4; ++k)
         if (mesh.tets(e, k) < 0 || mesh.tets(e, k) >= n)
-          return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': tet " + std::to_string(e) +
-                                                        " references node " + std::to_string(mesh.tets(e, k)) + " of " +
-                                                        std::to_string(n));
+          return Status(ErrorCode::InvalidArgument, "write_vtk '" + path + "': tet " + std::to_string(e) + " references node " +
+                                                        std::to_string(mesh.tets(e, k)) + " of " + std::to_string(n));
     std::string out;
     out.reserve(static_cast<size_t>(n) * 64 + static_cast<size_t>(t) * 36 + 256);
     out += "# vtk DataFile Version 3.0\nfracture tet mesh\nASCII\nDATASET UNSTRUCTURED_GRID\n";

@@ -27,8 +27,8 @@ namespace fracture {
 template <class Scalar>
 struct BccLattice {
   Eigen::Matrix<Scalar, 3, 1> origin = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< first cube corner (m)
-  Scalar cell = 0;                                                          ///< cube edge h (m)
-  Eigen::Vector3i cells = Eigen::Vector3i::Zero();                          ///< cubes along x, y, z
+  Scalar cell = 0;                                                           ///< cube edge h (m)
+  Eigen::Vector3i cells = Eigen::Vector3i::Zero();                           ///< cubes along x, y, z
 };
 
 /// Warp thresholds, as fractions of an edge's length (Labelle & Shewchuk 2007, section 4).
@@ -39,10 +39,10 @@ struct StuffingSettings {
 
 /// What the stuffing did.
 struct StuffingStats {
-  int lattice_points = 0;   ///< BCC nodes evaluated
-  int warped_points = 0;    ///< nodes moved onto the surface
-  int cut_points = 0;       ///< nodes created where the surface crosses an edge
-  int steiner_points = 0;   ///< prisms that needed a centre point (0 on a correct lattice)
+  int lattice_points = 0;  ///< BCC nodes evaluated
+  int warped_points = 0;   ///< nodes moved onto the surface
+  int cut_points = 0;      ///< nodes created where the surface crosses an edge
+  int steiner_points = 0;  ///< prisms that needed a centre point (0 on a correct lattice)
 };
 
 namespace detail {
@@ -159,8 +159,7 @@ class IsosurfaceStuffer {
   // only disappear, so after one pass every remaining cut point is far enough from both ends.
   void warp() {
     static const int kBlack[6][3] = {{2, 0, 0}, {-2, 0, 0}, {0, 2, 0}, {0, -2, 0}, {0, 0, 2}, {0, 0, -2}};
-    static const int kRed[8][3] = {{1, 1, 1},   {1, 1, -1},  {1, -1, 1},  {1, -1, -1},
-                                   {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+    static const int kRed[8][3] = {{1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
     const Scalar h = lattice_.cell;
     const Scalar long_len = h, short_len = h * std::sqrt(Scalar(3)) / Scalar(2);
     for_each_point([&](const LatticeCoord& c) {
@@ -220,9 +219,7 @@ class IsosurfaceStuffer {
     return t;
   }
 
-  Scalar min_dihedral(const std::array<int, 4>& t) const {
-    return tet_dihedral_angles(out(t[0]), out(t[1]), out(t[2]), out(t[3])).minCoeff();
-  }
+  Scalar min_dihedral(const std::array<int, 4>& t) const { return tet_dihedral_angles(out(t[0]), out(t[1]), out(t[2]), out(t[3])).minCoeff(); }
 
   void emit(int a, int b, int c, int d) { out_tets_.push_back(oriented({a, b, c, d})); }
 
@@ -373,9 +370,12 @@ class IsosurfaceStuffer {
     std::array<int, 4> plus{}, zero{}, minus{};
     int ip = 0, iz = 0, im = 0;
     for (int q = 0; q < 4; ++q) {
-      if (s[static_cast<size_t>(q)] > 0) plus[static_cast<size_t>(ip++)] = q;
-      else if (s[static_cast<size_t>(q)] == 0) zero[static_cast<size_t>(iz++)] = q;
-      else minus[static_cast<size_t>(im++)] = q;
+      if (s[static_cast<size_t>(q)] > 0)
+        plus[static_cast<size_t>(ip++)] = q;
+      else if (s[static_cast<size_t>(q)] == 0)
+        zero[static_cast<size_t>(iz++)] = q;
+      else
+        minus[static_cast<size_t>(im++)] = q;
     }
     auto L = [&](int q) { return lattice_node(id[static_cast<size_t>(q)]); };
     auto C = [&](int q, int r) { return cut_node(id[static_cast<size_t>(q)], id[static_cast<size_t>(r)]); };

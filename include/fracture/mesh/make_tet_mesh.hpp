@@ -23,11 +23,11 @@ namespace fracture {
 struct TetMeshReport {
   static constexpr int kMaxExamples = 8;  ///< size cap of reoriented_examples
 
-  int reoriented_tets = 0;                ///< inverted tets (negative volume) whose nodes 1 and 2 were swapped
-  std::vector<int> reoriented_examples;   ///< the first (at most kMaxExamples) reoriented tets, input indices
-  int removed_unreferenced_nodes = 0;     ///< nodes used by no tet, removed
-  int components = 0;                     ///< face-connected components of tets
-  int boundary_faces = 0;                 ///< faces owned by a single tet (#B of the result)
+  int reoriented_tets = 0;               ///< inverted tets (negative volume) whose nodes 1 and 2 were swapped
+  std::vector<int> reoriented_examples;  ///< the first (at most kMaxExamples) reoriented tets, input indices
+  int removed_unreferenced_nodes = 0;    ///< nodes used by no tet, removed
+  int components = 0;                    ///< face-connected components of tets
+  int boundary_faces = 0;                ///< faces owned by a single tet (#B of the result)
 };
 
 namespace detail {
@@ -41,13 +41,12 @@ inline std::array<int, 3> smallest_rotation(int a, int b, int c) {
 }
 
 inline std::string tet_string(const int* t) {
-  return "(" + std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " + std::to_string(t[2]) + ", " +
-         std::to_string(t[3]) + ")";
+  return "(" + std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " + std::to_string(t[2]) + ", " + std::to_string(t[3]) + ")";
 }
 
 template <class Scalar>
-Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes, typename TetMesh<Scalar>::Tets tets,
-                                           TetMeshReport* report, const std::string& source) {
+Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes, typename TetMesh<Scalar>::Tets tets, TetMeshReport* report,
+                                           const std::string& source) {
   using V = Eigen::Vector3d;  // checks in double: exact for float input and far below the tolerances
   const std::string name = source_name(source, "tet mesh");
   const int N = static_cast<int>(nodes.rows());
@@ -65,9 +64,8 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
         if (count++ == 0) first = i;
       }
     if (count > 0)
-      return Error{ErrorCode::NonFiniteValue, name + ": " + std::to_string(count) +
-                                                  " node(s) with NaN or Inf coordinates; first: node " +
-                                                  std::to_string(first)};
+      return Error{ErrorCode::NonFiniteValue,
+                   name + ": " + std::to_string(count) + " node(s) with NaN or Inf coordinates; first: node " + std::to_string(first)};
   }
   {  // indices out of range
     int count = 0, first = -1, first_node = 0;
@@ -79,9 +77,8 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
           break;
         }
     if (count > 0)
-      return Error{ErrorCode::IndexOutOfRange, name + ": " + std::to_string(count) + " tet(s) reference nodes outside [0, " +
-                                                   std::to_string(N) + "); first: tet " + std::to_string(first) +
-                                                   " references node " + std::to_string(first_node)};
+      return Error{ErrorCode::IndexOutOfRange, name + ": " + std::to_string(count) + " tet(s) reference nodes outside [0, " + std::to_string(N) +
+                                                   "); first: tet " + std::to_string(first) + " references node " + std::to_string(first_node)};
   }
   {  // repeated nodes
     int count = 0, first = -1;
@@ -92,9 +89,8 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
       }
     }
     if (count > 0)
-      return Error{ErrorCode::DegenerateElement, name + ": " + std::to_string(count) +
-                                                     " tet(s) repeat a node; first: tet " + std::to_string(first) + " " +
-                                                     tet_string(&tets(first, 0))};
+      return Error{ErrorCode::DegenerateElement, name + ": " + std::to_string(count) + " tet(s) repeat a node; first: tet " + std::to_string(first) +
+                                                     " " + tet_string(&tets(first, 0))};
   }
 
   // Zero volume, then re-orientation of inverted tets.
@@ -124,8 +120,7 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
   for (int t = 0; t < T; ++t)
     if (flipped[static_cast<size_t>(t)]) {
       std::swap(tets(t, 1), tets(t, 2));
-      if (static_cast<int>(rep.reoriented_examples.size()) < TetMeshReport::kMaxExamples)
-        rep.reoriented_examples.push_back(t);
+      if (static_cast<int>(rep.reoriented_examples.size()) < TetMeshReport::kMaxExamples) rep.reoriented_examples.push_back(t);
       ++rep.reoriented_tets;
     }
 
@@ -146,9 +141,7 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
         std::sort(key.begin(), key.end());
         faces.push_back({key, smallest_rotation(a, b, c), t});
       }
-    std::sort(faces.begin(), faces.end(), [](const FaceRef& x, const FaceRef& y) {
-      return x.key != y.key ? x.key < y.key : x.tet < y.tet;
-    });
+    std::sort(faces.begin(), faces.end(), [](const FaceRef& x, const FaceRef& y) { return x.key != y.key ? x.key < y.key : x.tet < y.tet; });
     int over_shared = 0, overlaps = 0;
     size_t first_over = 0, first_overlap = 0;
     for (size_t i = 0; i < faces.size();) {
@@ -169,8 +162,7 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
       std::string owners;
       for (size_t k = first_over; k < faces.size() && faces[k].key == f.key; ++k)
         owners += (owners.empty() ? "" : ", ") + std::to_string(faces[k].tet);
-      return Error{ErrorCode::NonManifold, name + ": " + std::to_string(over_shared) +
-                                               " face(s) shared by more than two tets; first: face " +
+      return Error{ErrorCode::NonManifold, name + ": " + std::to_string(over_shared) + " face(s) shared by more than two tets; first: face " +
                                                face_string(f.key) + " shared by tets " + owners};
     }
     if (overlaps > 0) {
@@ -178,15 +170,13 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
       const bool fa = flipped[static_cast<size_t>(a)] != 0, fb = flipped[static_cast<size_t>(b)] != 0;
       const int culprit = fb || !fa ? b : a;
       const int other = culprit == a ? b : a;
-      const std::string where = " across face " + face_string(faces[first_overlap].key) + " (" +
-                                std::to_string(overlaps) + " such face(s))";
+      const std::string where = " across face " + face_string(faces[first_overlap].key) + " (" + std::to_string(overlaps) + " such face(s))";
       if (fa || fb)
-        return Error{ErrorCode::InvertedElement,
-                     name + ": tet " + std::to_string(culprit) +
-                         " is inverted and cannot be re-oriented unambiguously: re-oriented, it overlaps tet " +
-                         std::to_string(other) + where};
-      return Error{ErrorCode::InvertedElement, name + ": tet " + std::to_string(culprit) + " overlaps tet " +
-                                                   std::to_string(other) + ": both lie on the same side" + where};
+        return Error{ErrorCode::InvertedElement, name + ": tet " + std::to_string(culprit) +
+                                                     " is inverted and cannot be re-oriented unambiguously: re-oriented, it overlaps tet " +
+                                                     std::to_string(other) + where};
+      return Error{ErrorCode::InvertedElement,
+                   name + ": tet " + std::to_string(culprit) + " overlaps tet " + std::to_string(other) + ": both lie on the same side" + where};
     }
   }
 
@@ -210,8 +200,7 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
   rep.removed_unreferenced_nodes = N - kept;
   mesh.tets = std::move(tets);
 
-  if (mesh.update_topology() != 0)
-    return Error{ErrorCode::InternalError, name + ": faces shared by more than two tets after validation"};
+  if (mesh.update_topology() != 0) return Error{ErrorCode::InternalError, name + ": faces shared by more than two tets after validation"};
   DisjointSets sets(T);
   for (int t = 0; t < T; ++t)
     for (int f = 0; f < 4; ++f)
@@ -246,8 +235,8 @@ Result<TetMesh<Scalar>> make_tet_mesh_impl(typename TetMesh<Scalar>::Nodes nodes
 /// @param report  optional; filled on success with the repairs and the topology summary
 /// @param source  name of the data source (file) for messages
 template <class Scalar = double>
-Result<TetMesh<Scalar>> make_tet_mesh(typename TetMesh<Scalar>::Nodes nodes, typename TetMesh<Scalar>::Tets tets,
-                                      TetMeshReport* report = nullptr, const std::string& source = "") {
+Result<TetMesh<Scalar>> make_tet_mesh(typename TetMesh<Scalar>::Nodes nodes, typename TetMesh<Scalar>::Tets tets, TetMeshReport* report = nullptr,
+                                      const std::string& source = "") {
   try {
     return detail::make_tet_mesh_impl<Scalar>(std::move(nodes), std::move(tets), report, source);
   } catch (...) {
@@ -259,7 +248,7 @@ Result<TetMesh<Scalar>> make_tet_mesh(typename TetMesh<Scalar>::Nodes nodes, typ
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_MESH Result<TetMesh<double>> detail::make_tet_mesh_impl<double>(TetMesh<double>::Nodes, TetMesh<double>::Tets, TetMeshReport*,
-    const std::string&);
+FRACTURE_EXTERN_TEMPLATE_MESH Result<TetMesh<double>> detail::make_tet_mesh_impl<double>(TetMesh<double>::Nodes, TetMesh<double>::Tets,
+                                                                                         TetMeshReport*, const std::string&);
 }  // namespace fracture
 #endif

@@ -30,8 +30,8 @@ inline Result<TetMesh<double>> read_tet_mesh(const std::string& path, TetMeshRep
   if (ext == ".node" || ext == ".ele") return read_tetgen(path, report);
   if (ext == ".msh") return read_gmsh(path, report);
   if (ext == ".vtk") return read_vtk(path, nullptr, report);
-  return Error{ErrorCode::UnsupportedFormat, "'" + path + "': unknown tet mesh extension '" + ext +
-                                                 "' (supported: .node/.ele (TetGen), .msh (Gmsh), .vtk (legacy VTK))"};
+  return Error{ErrorCode::UnsupportedFormat,
+               "'" + path + "': unknown tet mesh extension '" + ext + "' (supported: .node/.ele (TetGen), .msh (Gmsh), .vtk (legacy VTK))"};
 }
 
 }  // namespace fracture

@@ -32,18 +32,16 @@ class OpenVdbSignedDistance {
       openvdb::initialize();
       std::vector<openvdb::Vec3s> points(static_cast<size_t>(surface.num_vertices()));
       for (int v = 0; v < surface.num_vertices(); ++v)
-        points[static_cast<size_t>(v)] = openvdb::Vec3s(static_cast<float>(surface.vertices(v, 0)),
-                                                        static_cast<float>(surface.vertices(v, 1)),
+        points[static_cast<size_t>(v)] = openvdb::Vec3s(static_cast<float>(surface.vertices(v, 0)), static_cast<float>(surface.vertices(v, 1)),
                                                         static_cast<float>(surface.vertices(v, 2)));
       std::vector<openvdb::Vec3I> triangles(static_cast<size_t>(surface.num_faces()));
       for (int f = 0; f < surface.num_faces(); ++f)
-        triangles[static_cast<size_t>(f)] = openvdb::Vec3I(static_cast<openvdb::Index32>(surface.faces(f, 0)),
-                                                           static_cast<openvdb::Index32>(surface.faces(f, 1)),
-                                                           static_cast<openvdb::Index32>(surface.faces(f, 2)));
+        triangles[static_cast<size_t>(f)] =
+            openvdb::Vec3I(static_cast<openvdb::Index32>(surface.faces(f, 0)), static_cast<openvdb::Index32>(surface.faces(f, 1)),
+                           static_cast<openvdb::Index32>(surface.faces(f, 2)));
       OpenVdbSignedDistance sdf;
       sdf.transform_ = openvdb::math::Transform::createLinearTransform(voxel);
-      sdf.grid_ = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*sdf.transform_, points, triangles,
-                                                                      static_cast<float>(half_width));
+      sdf.grid_ = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*sdf.transform_, points, triangles, static_cast<float>(half_width));
       sdf.voxel_ = voxel;
       return sdf;
     } catch (const std::exception& e) {

@@ -12,8 +12,8 @@ namespace fracture {
 
 /// Signed volume (m^3) of the tet (a,b,c,d): det[b-a, c-a, d-a] / 6, positive when oriented.
 template <class Scalar>
-Scalar tet_signed_volume(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b,
-                         const Eigen::Matrix<Scalar, 3, 1>& c, const Eigen::Matrix<Scalar, 3, 1>& d) {
+Scalar tet_signed_volume(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b, const Eigen::Matrix<Scalar, 3, 1>& c,
+                         const Eigen::Matrix<Scalar, 3, 1>& d) {
   return (b - a).dot((c - a).cross(d - a)) / Scalar(6);
 }
 

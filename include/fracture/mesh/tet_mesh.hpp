@@ -22,11 +22,11 @@ struct TetMesh {
   using Tets = Eigen::Matrix<int, Eigen::Dynamic, 4, Eigen::RowMajor>;
   using Faces = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-  Nodes nodes;                       ///< #N by 3 rest positions (m)
-  Tets tets;                         ///< #T by 4 node indices, positively oriented
-  Tets neighbors;                    ///< #T by 4: tet across local face i (kTetFaces[i]), -1 on the boundary
-  Faces boundary_faces;              ///< #B by 3 boundary triangles, outward (counter-clockwise from outside)
-  Eigen::VectorXi boundary_face_tet; ///< #B: the tet owning each boundary face
+  Nodes nodes;                        ///< #N by 3 rest positions (m)
+  Tets tets;                          ///< #T by 4 node indices, positively oriented
+  Tets neighbors;                     ///< #T by 4: tet across local face i (kTetFaces[i]), -1 on the boundary
+  Faces boundary_faces;               ///< #B by 3 boundary triangles, outward (counter-clockwise from outside)
+  Eigen::VectorXi boundary_face_tet;  ///< #B: the tet owning each boundary face
 
   int num_nodes() const { return static_cast<int>(nodes.rows()); }
   int num_tets() const { return static_cast<int>(tets.rows()); }

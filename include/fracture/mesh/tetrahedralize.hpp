@@ -27,25 +27,25 @@ struct TetrahedralizeSettings {
   double cell_size = 0;     ///< BCC cube edge h (m); when > 0 it overrides target_tets
   StuffingSettings stuffing;
   long long max_lattice_points = 200'000'000;  ///< refuse lattices above this (memory guard)
-  bool measure = true;  ///< fill the report's quality and distance fields (costs about a third of the meshing time)
+  bool measure = true;                         ///< fill the report's quality and distance fields (costs about a third of the meshing time)
 };
 
 /// What the mesher did and how good the result is.
 struct TetrahedralizeReport {
-  SurfaceReport surface;            ///< the input surface's checks
-  double cell_size = 0;             ///< BCC cube edge h used (m)
-  int passes = 0;                   ///< lattices tried to meet target_tets
-  StuffingStats stuffing;           ///< of the last pass
-  double surface_volume = 0;        ///< volume enclosed by the input surface (m^3)
-  TetQuality<double> quality;       ///< of the output mesh
-  int components = 0;               ///< face-connected components of the output
-  double boundary_distance_max = 0; ///< largest distance of a boundary node to the input surface (m)
-  double surface_to_mesh_max = 0;   ///< largest distance of an input vertex to the mesh boundary (m): sharp-feature rounding
-  double ms_surface = 0;            ///< surface checks (ms)
-  double ms_distance = 0;           ///< signed distance, all passes (ms)
-  double ms_stuffing = 0;           ///< stuffing, all passes (ms)
-  double ms_report = 0;             ///< quality and distance measurements (ms)
-  size_t distance_grid_bytes = 0;   ///< memory of the last signed-distance grid
+  SurfaceReport surface;             ///< the input surface's checks
+  double cell_size = 0;              ///< BCC cube edge h used (m)
+  int passes = 0;                    ///< lattices tried to meet target_tets
+  StuffingStats stuffing;            ///< of the last pass
+  double surface_volume = 0;         ///< volume enclosed by the input surface (m^3)
+  TetQuality<double> quality;        ///< of the output mesh
+  int components = 0;                ///< face-connected components of the output
+  double boundary_distance_max = 0;  ///< largest distance of a boundary node to the input surface (m)
+  double surface_to_mesh_max = 0;    ///< largest distance of an input vertex to the mesh boundary (m): sharp-feature rounding
+  double ms_surface = 0;             ///< surface checks (ms)
+  double ms_distance = 0;            ///< signed distance, all passes (ms)
+  double ms_stuffing = 0;            ///< stuffing, all passes (ms)
+  double ms_report = 0;              ///< quality and distance measurements (ms)
+  size_t distance_grid_bytes = 0;    ///< memory of the last signed-distance grid
 };
 
 /// Fills the closed surface `input` with quality tets.
@@ -63,8 +63,7 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
   r = TetrahedralizeReport{};
 
   const bool by_cell = settings.cell_size != 0;  // NaN counts as set, and is refused
-  if (by_cell ? !(std::isfinite(settings.cell_size) && settings.cell_size > 0)
-              : (settings.target_tets < 1 || settings.target_tets > 50'000'000))
+  if (by_cell ? !(std::isfinite(settings.cell_size) && settings.cell_size > 0) : (settings.target_tets < 1 || settings.target_tets > 50'000'000))
     return Error{ErrorCode::InvalidArgument, source + ": mesh resolution must be a finite positive cell size or 1..5e7 target tets"};
 
   auto t0 = Clock::now();
@@ -121,7 +120,8 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
 
     t0 = Clock::now();
     const OpenVdbSignedDistance& phi = sdf.value();
-    mesh = isosurface_stuffing(lattice, [&phi](const Vec3& x) { return static_cast<Scalar>(phi(x)); }, settings.stuffing, &r.stuffing);
+    mesh = isosurface_stuffing(
+        lattice, [&phi](const Vec3& x) { return static_cast<Scalar>(phi(x)); }, settings.stuffing, &r.stuffing);
     r.ms_stuffing += detail::elapsed_ms(t0);
     r.cell_size = h;
 
@@ -132,23 +132,22 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
   }
   if (exponent != 0) mesh.nodes /= static_cast<Scalar>(unit);  // exact: back to metres
   if (mesh.num_tets() == 0)
-    return Error{ErrorCode::TooSmall, source + ": nothing left to mesh at cell size " + std::to_string(h) +
-                                          " m; the body's smallest extent is " + std::to_string(min_extent) +
-                                          " m. Use a smaller cell or more target tets."};
+    return Error{ErrorCode::TooSmall, source + ": nothing left to mesh at cell size " + std::to_string(h) + " m; the body's smallest extent is " +
+                                          std::to_string(min_extent) + " m. Use a smaller cell or more target tets."};
 
   if (!settings.measure) return mesh;
   t0 = Clock::now();
   r.quality = [&] {
     const TetQuality<Scalar> q = tet_quality(mesh);
-    return TetQuality<double>{static_cast<double>(q.volume), static_cast<double>(q.min_volume),
-                              static_cast<double>(q.min_dihedral_deg), static_cast<double>(q.max_dihedral_deg), q.inverted};
+    return TetQuality<double>{static_cast<double>(q.volume), static_cast<double>(q.min_volume), static_cast<double>(q.min_dihedral_deg),
+                              static_cast<double>(q.max_dihedral_deg), q.inverted};
   }();
   r.components = face_connected_components(mesh);
   const ClosestPointTree<Scalar> to_input(surface);
   for (int f = 0; f < mesh.boundary_faces.rows(); ++f)
     for (int k = 0; k < 3; ++k)
-      r.boundary_distance_max = std::max(
-          r.boundary_distance_max, static_cast<double>(to_input.closest(mesh.nodes.row(mesh.boundary_faces(f, k)).transpose()).distance));
+      r.boundary_distance_max =
+          std::max(r.boundary_distance_max, static_cast<double>(to_input.closest(mesh.nodes.row(mesh.boundary_faces(f, k)).transpose()).distance));
   TriMesh<Scalar> boundary;
   boundary.vertices = mesh.nodes;
   boundary.faces = mesh.boundary_faces;
@@ -163,7 +162,7 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_OPENVDB Result<TetMesh<double>> tetrahedralize<double>(const TriMesh<double>&, const TetrahedralizeSettings&, TetrahedralizeReport*,
-    const std::string&);
+FRACTURE_EXTERN_TEMPLATE_OPENVDB Result<TetMesh<double>> tetrahedralize<double>(const TriMesh<double>&, const TetrahedralizeSettings&,
+                                                                                TetrahedralizeReport*, const std::string&);
 }  // namespace fracture
 #endif

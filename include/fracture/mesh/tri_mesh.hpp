@@ -12,9 +12,9 @@ struct TriMesh {
   using Vertices = Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor>;
   using Faces = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-  Vertices vertices;        ///< #V by 3 positions (m)
-  Faces faces;              ///< #F by 3 vertex indices
-  Eigen::VectorXi tags;     ///< #F face tags (kSurfaceTag, kCrackTag), or empty when untagged
+  Vertices vertices;     ///< #V by 3 positions (m)
+  Faces faces;           ///< #F by 3 vertex indices
+  Eigen::VectorXi tags;  ///< #F face tags (kSurfaceTag, kCrackTag), or empty when untagged
 
   static constexpr int kSurfaceTag = 0;  ///< a face of the original body surface
   static constexpr int kCrackTag = 1;    ///< a face created by fracture (interior material)

@@ -37,9 +37,9 @@ struct Piece {
 
 /// How pieces are made.
 struct PieceSettings {
-  SplitSettings split;       ///< cut placement and clamping
-  double min_volume = 0;     ///< pieces below this volume (m^3) are merged into a neighbour
-  double density = 1;        ///< (kg/m^3) for the pieces' mass properties
+  SplitSettings split;    ///< cut placement and clamping
+  double min_volume = 0;  ///< pieces below this volume (m^3) are merged into a neighbour
+  double density = 1;     ///< (kg/m^3) for the pieces' mass properties
 };
 
 /// The pieces and what it took to make them.
@@ -154,9 +154,8 @@ struct PieceScratch {
 /// @param energy_density optional #T strain-energy density of the parent's tets (J/m^3): each
 ///                     piece's Piece::strain_energy (a split tet's share by sub-tet volume)
 template <class Scalar, class OwnerPoint>
-PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point,
-                              const PieceSettings& settings, PieceScratch<Scalar>& scratch,
-                              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>* energy_density = nullptr) {
+PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point, const PieceSettings& settings,
+                              PieceScratch<Scalar>& scratch, const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>* energy_density = nullptr) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   const int T = mesh.num_tets(), N = mesh.num_nodes();
   PieceSet<Scalar> result;
@@ -174,7 +173,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   sub_begin.clear();
   slot_volume.clear();
   split_of.assign(static_cast<size_t>(T), -1);
-  auto& sub_points = scratch.sub_points;                                                // per sub-tet, global point indices
+  auto& sub_points = scratch.sub_points;                                              // per sub-tet, global point indices
   auto &boundary_begin = scratch.boundary_begin, &crack_begin = scratch.crack_begin;  // per split tet, ranges into boundary and cracks
   auto& boundary = scratch.boundary;
   auto& cracks = scratch.cracks;
@@ -250,7 +249,8 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
         g[static_cast<size_t>(i)] = pt.key.a;
       } else if (pt.key.kind == SplitPointKind::Edge) {
         bool inserted = false;
-        g[static_cast<size_t>(i)] = edge_points.find_or_insert(detail::EdgePointMap::key(pt.key.a, pt.key.b), N + static_cast<int>(split_position.size()), inserted);
+        g[static_cast<size_t>(i)] =
+            edge_points.find_or_insert(detail::EdgePointMap::key(pt.key.a, pt.key.b), N + static_cast<int>(split_position.size()), inserted);
         if (inserted) split_position.push_back(pt.position);
       } else if (pt.key.kind == SplitPointKind::Interior) {
         g[static_cast<size_t>(i)] = N + static_cast<int>(split_position.size());
@@ -290,12 +290,15 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     for (int k = 0; k < s.num_face_triangles; ++k) {
       const auto& tri = s.face_triangles[static_cast<size_t>(k)];
       if (mesh.neighbors(t, tri.face) < 0)
-        boundary.push_back({{g[static_cast<size_t>(tri.points[0])], g[static_cast<size_t>(tri.points[1])], g[static_cast<size_t>(tri.points[2])]}, slot_of(tri.owner)});
+        boundary.push_back({{g[static_cast<size_t>(tri.points[0])], g[static_cast<size_t>(tri.points[1])], g[static_cast<size_t>(tri.points[2])]},
+                            slot_of(tri.owner)});
     }
     for (int c = 0; c < s.num_cracks; ++c) {
       const auto& crack = s.cracks[static_cast<size_t>(c)];
       cracks.push_back({{g[static_cast<size_t>(crack.points[0])], g[static_cast<size_t>(crack.points[1])], g[static_cast<size_t>(crack.points[2])]},
-                        slot_of(crack.owner), slot_of(crack.other), crack.area});
+                        slot_of(crack.owner),
+                        slot_of(crack.other),
+                        crack.area});
     }
     boundary_begin.push_back(static_cast<int>(boundary.size()));
     crack_begin.push_back(static_cast<int>(cracks.size()));
@@ -342,8 +345,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
   auto& contacts = scratch.contacts;
   contacts.clear();
   contacts.reserve(cracks.size());
-  for (const auto& c : cracks)
-    contacts.push_back({piece_of_slot[static_cast<size_t>(c.slot)], piece_of_slot[static_cast<size_t>(c.other)], c.area});
+  for (const auto& c : cracks) contacts.push_back({piece_of_slot[static_cast<size_t>(c.slot)], piece_of_slot[static_cast<size_t>(c.other)], c.area});
   auto& piece_volume = scratch.piece_volume;
   auto& piece_owner = scratch.piece_owner;
   auto& owner_volume = scratch.owner_volume;
@@ -366,7 +368,8 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     if (groups.find(p) == p) final_of_group[static_cast<size_t>(p)] = F++;
   auto& final_of_slot = scratch.final_of_slot;
   final_of_slot.resize(static_cast<size_t>(S));
-  for (int q = 0; q < S; ++q) final_of_slot[static_cast<size_t>(q)] = final_of_group[static_cast<size_t>(groups.find(piece_of_slot[static_cast<size_t>(q)]))];
+  for (int q = 0; q < S; ++q)
+    final_of_slot[static_cast<size_t>(q)] = final_of_group[static_cast<size_t>(groups.find(piece_of_slot[static_cast<size_t>(q)]))];
   for (const Contact& c : contacts)
     if (groups.find(c.a) != groups.find(c.b)) result.crack_area += c.area;
 
@@ -413,7 +416,9 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
     Eigen::Index tet_count = 0;
     for (int i = piece_slot_begin[static_cast<size_t>(p)]; i < piece_slot_begin[static_cast<size_t>(p) + 1]; ++i) {
       const int q = piece_slots[static_cast<size_t>(i)];
-      tet_count += split_of[static_cast<size_t>(slot_tet[static_cast<size_t>(q)])] < 0 ? 1 : sub_begin[static_cast<size_t>(q) + 1] - sub_begin[static_cast<size_t>(q)];
+      tet_count += split_of[static_cast<size_t>(slot_tet[static_cast<size_t>(q)])] < 0
+                       ? 1
+                       : sub_begin[static_cast<size_t>(q) + 1] - sub_begin[static_cast<size_t>(q)];
     }
     piece.mesh.tets.resize(tet_count, 4);
     int* next_tet = piece.mesh.tets.data();  // row-major n x 4
@@ -427,12 +432,14 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
         int* l = next_tet;
         next_tet += 4;
         for (int k = 0; k < 4; ++k) l[k] = local(mesh.tets(t, k));
-        moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])], nodes[static_cast<size_t>(l[3])]);
+        moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])],
+                    nodes[static_cast<size_t>(l[3])]);
         for (int f = 0; f < 4; ++f)
           if (mesh.neighbors(t, f) < 0)
             triangles.push_back({{mesh.tets(t, kTetFaces[static_cast<size_t>(f)][0]), mesh.tets(t, kTetFaces[static_cast<size_t>(f)][1]),
                                   mesh.tets(t, kTetFaces[static_cast<size_t>(f)][2])},
-                                 TriMesh<Scalar>::kSurfaceTag, t});
+                                 TriMesh<Scalar>::kSurfaceTag,
+                                 t});
         continue;
       }
       for (int k = sub_begin[static_cast<size_t>(q)]; k < sub_begin[static_cast<size_t>(q) + 1]; ++k) {
@@ -440,7 +447,8 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
         int* l = next_tet;
         next_tet += 4;
         for (int c = 0; c < 4; ++c) l[c] = local(g[static_cast<size_t>(c)]);
-        moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])], nodes[static_cast<size_t>(l[3])]);
+        moments.add(nodes[static_cast<size_t>(l[0])], nodes[static_cast<size_t>(l[1])], nodes[static_cast<size_t>(l[2])],
+                    nodes[static_cast<size_t>(l[3])]);
       }
       // The tet's surface triangles, once for all its slots in this piece (they are consecutive).
       if (i > piece_slot_begin[static_cast<size_t>(p)] && slot_tet[static_cast<size_t>(piece_slots[static_cast<size_t>(i) - 1])] == t) continue;
@@ -485,8 +493,7 @@ PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int
 
 /// build_pieces with temporaries of its own.
 template <class Scalar, class OwnerPoint>
-PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point,
-                              const PieceSettings& settings) {
+PieceSet<Scalar> build_pieces(const TetMesh<Scalar>& mesh, const std::vector<int>& owner, OwnerPoint&& owner_point, const PieceSettings& settings) {
   PieceScratch<Scalar> scratch;
   return build_pieces(mesh, owner, std::forward<OwnerPoint>(owner_point), settings, scratch);
 }

@@ -198,8 +198,7 @@ inline std::string no_volume_reason(const std::vector<Eigen::Vector3d>& p) {
   const auto [c, height] = furthest([&](const Eigen::Vector3d& x) { return (x - a - (x - a).dot(u) * u).norm(); });
   if (!(height > tolerance)) return "the points are collinear";
   const Eigen::Vector3d n = u.cross(c - a).normalized();
-  if (!(furthest([&](const Eigen::Vector3d& x) { return std::abs(n.dot(x - a)); }).second > tolerance))
-    return "the points are coplanar";
+  if (!(furthest([&](const Eigen::Vector3d& x) { return std::abs(n.dot(x - a)); }).second > tolerance)) return "the points are coplanar";
   return "";
 }
 
@@ -224,8 +223,8 @@ class HullRunner {
     qhull_.release();
     if (code == 0) return {};
     return Error{code == qh_ERRsingular ? ErrorCode::FlatSurface : ErrorCode::InternalError,
-                 std::string("collision_hull: qhull failed on the ") + what + " (" + std::to_string(p.size()) + " points): " +
-                     qhull_error_name(code) + " (exit code " + std::to_string(code) + ")"};
+                 std::string("collision_hull: qhull failed on the ") + what + " (" + std::to_string(p.size()) +
+                     " points): " + qhull_error_name(code) + " (exit code " + std::to_string(code) + ")"};
   }
 
  private:
@@ -348,8 +347,7 @@ inline ConvexHull engine_hull(QhullFacets facets, double margin, bool exact_norm
 }
 
 /// collision_hull with a given qhull context (bench_hulls compares one reused across calls).
-inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& points, const CollisionHullSettings& settings,
-                                         QhullContext& qhull) {
+inline Result<ConvexHull> collision_hull(const std::vector<Eigen::Vector3d>& points, const CollisionHullSettings& settings, QhullContext& qhull) {
   using Vec3 = Eigen::Vector3d;
   const int n = static_cast<int>(points.size());
   const size_t max_vertices = static_cast<size_t>(std::max(settings.max_vertices, 0));

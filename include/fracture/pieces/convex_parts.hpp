@@ -21,13 +21,13 @@ namespace fracture {
 
 /// How far to decompose.
 struct ConvexPartsSettings {
-  int max_parts = 6;                  ///< budget of parts (each becomes one convex hull)
+  int max_parts = 6;  ///< budget of parts (each becomes one convex hull)
   /// A part with more node-pair midpoints outside it than this is cut. Pieces cut at tet
   /// midpoints have jagged faces that put a few per cent outside; 0.15 cuts only the clearly concave.
   double max_outside_fraction = 0.15;
-  int samples = 64;                   ///< node pairs tested per part
-  int min_tets = 32;                  ///< parts with fewer tets are never cut
-  std::uint64_t seed = 0x5eed;        ///< of the pair sampling
+  int samples = 64;             ///< node pairs tested per part
+  int min_tets = 32;            ///< parts with fewer tets are never cut
+  std::uint64_t seed = 0x5eed;  ///< of the pair sampling
 };
 
 /// The parts: the nodes of each (m, in the mesh's frame) and the tets behind them.
@@ -148,7 +148,8 @@ ConvexParts<Scalar> convex_parts(const TetMesh<Scalar>& mesh, const ConvexPartsS
   // Parts too small to be cut are not measured (their fraction is reported as 0).
   auto measure = [&](const std::vector<int>& part) {
     return static_cast<int>(part.size()) >= 2 * settings.min_tets && settings.max_parts > 1
-               ? detail::outside_fraction(mesh, part, settings.samples, rng) : 0.0;
+               ? detail::outside_fraction(mesh, part, settings.samples, rng)
+               : 0.0;
   };
   std::vector<double> fraction{measure(parts[0])};
   std::vector<int> lo, hi;

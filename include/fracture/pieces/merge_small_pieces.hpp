@@ -27,8 +27,8 @@ struct PieceContact {
 /// costs the two lists, not a pass over all contacts, and the shared areas are summed in
 /// contact order as a pass over all contacts would. @return the number of merges
 template <class Scalar>
-int merge_small_pieces(const std::vector<PieceContact<Scalar>>& contacts, Scalar min_volume, std::vector<Scalar>& volume,
-                       std::vector<int>& owner, std::vector<Scalar>& owner_volume, DisjointSets& groups) {
+int merge_small_pieces(const std::vector<PieceContact<Scalar>>& contacts, Scalar min_volume, std::vector<Scalar>& volume, std::vector<int>& owner,
+                       std::vector<Scalar>& owner_volume, DisjointSets& groups) {
   const int P = static_cast<int>(volume.size());
   // Usually no piece is small: then the contact lists are not worth building.
   bool any_small = false;

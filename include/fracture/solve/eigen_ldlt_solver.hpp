@@ -32,9 +32,8 @@ class EigenLdltSolver final : public LinearSolver<Scalar> {
       return Status(ErrorCode::InvalidArgument, "SimplicialLDLT: the stiffness matrix is singular (are all rigid modes constrained?)");
     const auto d = ldlt_.vectorD();
     if (!(d.minCoeff() > Scalar(0)) || !d.allFinite())
-      return Status(ErrorCode::InvalidArgument,
-                    "SimplicialLDLT: the stiffness matrix is not positive definite (min pivot " + std::to_string(double(d.minCoeff())) +
-                        "); are all rigid modes constrained?");
+      return Status(ErrorCode::InvalidArgument, "SimplicialLDLT: the stiffness matrix is not positive definite (min pivot " +
+                                                    std::to_string(double(d.minCoeff())) + "); are all rigid modes constrained?");
     matrix_ = &lower;
     return {};
   }

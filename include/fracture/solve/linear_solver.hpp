@@ -32,9 +32,9 @@ inline const char* to_string(SolverBackend b) {
 /// What one solve did. Direct solvers report one iteration and the residual they reached
 /// only when asked to measure it (iterative ones always).
 struct LinearSolveReport {
-  int iterations = 0;              ///< CG iterations (1 for a direct solve)
-  double relative_residual = 0;    ///< ||b - A x|| / ||b|| (2-norms), when measured
-  bool converged = true;           ///< an iterative solve met its tolerance
+  int iterations = 0;            ///< CG iterations (1 for a direct solve)
+  double relative_residual = 0;  ///< ||b - A x|| / ||b|| (2-norms), when measured
+  bool converged = true;         ///< an iterative solve met its tolerance
 };
 
 /// A solver for a symmetric positive definite sparse matrix of which only the lower triangle

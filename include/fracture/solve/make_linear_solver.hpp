@@ -26,7 +26,7 @@ namespace fracture {
 /// Settings of the sparse solver of a body.
 struct SolverSettings {
   SolverBackend backend = SolverBackend::Auto;  ///< see SolverBackend
-  PcgSettings pcg;                               ///< for SolverBackend::Pcg
+  PcgSettings pcg;                              ///< for SolverBackend::Pcg
 };
 
 /// Whether CHOLMOD was compiled in (the fracture::cholmod component is linked).
@@ -56,8 +56,7 @@ Result<std::unique_ptr<LinearSolver<Scalar>>> make_linear_solver(const SolverSet
 #if FRACTURE_DETAIL_CHOLMOD_AVAILABLE
       if constexpr (std::is_same<Scalar, double>::value) return Ptr(new CholmodSolver());
 #endif
-      return Error{ErrorCode::InvalidArgument,
-                   "solver backend 'cholmod' is not compiled in: link the fracture::cholmod CMake component"};
+      return Error{ErrorCode::InvalidArgument, "solver backend 'cholmod' is not compiled in: link the fracture::cholmod CMake component"};
     case SolverBackend::Auto: break;
   }
   return Error{ErrorCode::InternalError, "unresolved solver backend"};

@@ -12,8 +12,8 @@ namespace fracture {
 
 /// Settings of the conjugate-gradient iterations.
 struct PcgSettings {
-  double tolerance = 1e-10;     ///< stop when ||b - A x|| <= tolerance ||b|| (dimensionless)
-  int max_iterations = 20000;   ///< give up (NotConverged) after this many iterations
+  double tolerance = 1e-10;    ///< stop when ||b - A x|| <= tolerance ||b|| (dimensionless)
+  int max_iterations = 20000;  ///< give up (NotConverged) after this many iterations
 };
 
 namespace detail {
@@ -96,8 +96,8 @@ class PcgSolver final : public LinearSolver<Scalar> {
     if (Status s = iterate(b, x, settings_.tolerance, settings_.max_iterations, r); !s) return s;
     if (!r.converged)
       return Status(ErrorCode::NotConverged, "PCG: relative residual " + std::to_string(r.relative_residual) + " after " +
-                                                 std::to_string(r.iterations) + " iterations (tolerance " +
-                                                 std::to_string(settings_.tolerance) + ")");
+                                                 std::to_string(r.iterations) + " iterations (tolerance " + std::to_string(settings_.tolerance) +
+                                                 ")");
     return {};
   }
 
@@ -117,8 +117,8 @@ class PcgSolver final : public LinearSolver<Scalar> {
     }
     auto apply = [&A](const Vector& p, Vector& q) { q.noalias() = A.template selfadjointView<Eigen::Lower>() * p; };
     auto precondition_r = [this](const Vector& r, Vector& z) { return precondition(r, z); };
-    return detail::conjugate_gradient<Scalar>(apply, precondition_r, b - A.template selfadjointView<Eigen::Lower>() * x, bnorm, x,
-                                              tolerance, max_iterations, report, "PCG: breakdown (p^T A p <= 0): matrix not positive definite");
+    return detail::conjugate_gradient<Scalar>(apply, precondition_r, b - A.template selfadjointView<Eigen::Lower>() * x, bnorm, x, tolerance,
+                                              max_iterations, report, "PCG: breakdown (p^T A p <= 0): matrix not positive definite");
   }
 
   SolverBackend backend() const override { return SolverBackend::Pcg; }

@@ -114,9 +114,7 @@ class NodePartition {
     build(left + 1, mid, end, index);
   }
 
-  static Scalar box_distance(const Cell& c, const Vec3& p) {
-    return (c.lo - p).cwiseMax(p - c.hi).cwiseMax(Vec3::Zero()).norm();
-  }
+  static Scalar box_distance(const Cell& c, const Vec3& p) { return (c.lo - p).cwiseMax(p - c.hi).cwiseMax(Vec3::Zero()).norm(); }
 
   // Returns the cell's updated max_distance.
   Scalar visit(int index, const Vec3& p, Scalar scale, int k, std::vector<Change>& changes) {

@@ -50,7 +50,7 @@ struct TetSplit {
   struct SubTet {
     std::array<int, 4> points;  ///< indices into points, positively oriented
     int owner;
-    Scalar volume;              ///< (m^3), positive
+    Scalar volume;  ///< (m^3), positive
   };
   /// A triangle of the division of the parent's face `face` (local, kTetFaces), belonging to
   /// `owner`'s region and facing out of the parent.
@@ -132,8 +132,8 @@ SplitVec3<Scalar> clamp_in_tet(const SplitVec3<Scalar>& x, const std::array<Spli
 }
 
 template <class Scalar>
-SplitVec3<Scalar> clamp_in_triangle(const SplitVec3<Scalar>& x, const SplitVec3<Scalar>& a, const SplitVec3<Scalar>& b,
-                                    const SplitVec3<Scalar>& c, Scalar clamp) {
+SplitVec3<Scalar> clamp_in_triangle(const SplitVec3<Scalar>& x, const SplitVec3<Scalar>& a, const SplitVec3<Scalar>& b, const SplitVec3<Scalar>& c,
+                                    Scalar clamp) {
   const SplitVec3<Scalar> e1 = b - a, e2 = c - a, r = x - a;
   const Scalar d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2), r1 = r.dot(e1), r2 = r.dot(e2);
   const Scalar det = d11 * d22 - d12 * d12;
@@ -161,18 +161,18 @@ namespace detail {
 // and inside. split_tet and split_crack_area share it, so their points agree bit for bit.
 template <class Scalar>
 struct CutPoints {
-  SplitVec3<Scalar> edge[4][4];       // [i][j] = [j][i], for owner[i] != owner[j]
-  SplitVec3<Scalar> face[4];          // for has_face[f]
+  SplitVec3<Scalar> edge[4][4];  // [i][j] = [j][i], for owner[i] != owner[j]
+  SplitVec3<Scalar> face[4];     // for has_face[f]
   bool has_face[4] = {false, false, false, false};
-  std::array<int, 3> face_nodes[4];   // face f's local nodes in the order of their global ids
+  std::array<int, 3> face_nodes[4];  // face f's local nodes in the order of their global ids
   SplitVec3<Scalar> interior;
-  std::array<int, 4> distinct{};      // the tet's distinct owners, in node order
+  std::array<int, 4> distinct{};  // the tet's distinct owners, in node order
   int owners = 0;
 };
 
 template <class Scalar, class OwnerPoint>
-CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::array<SplitVec3<Scalar>, 4>& x,
-                                   const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings) {
+CutPoints<Scalar> place_cut_points(const std::array<int, 4>& node, const std::array<SplitVec3<Scalar>, 4>& x, const std::array<int, 4>& owner,
+                                   OwnerPoint&& owner_point, const SplitSettings& settings) {
   using Vec3 = SplitVec3<Scalar>;
   const Scalar c = static_cast<Scalar>(std::clamp(settings.clamp, 1e-3, 0.2));
   const bool bisector = settings.placement == CutPlacement::Bisector;
@@ -283,10 +283,10 @@ constexpr int face_code(int k) { return 16 + k; }
 // region the faces' own diagonals (from the lower-id node of a pair) meet at the apex.
 struct LeanSplit {
   int regions = 0;
-  std::array<int, 3> apex{};                          // per region, a local node
+  std::array<int, 3> apex{};  // per region, a local node
   int cracks = 0;
-  std::array<std::array<int, 3>, 5> crack{};          // coded points
-  std::array<int, 5> side{}, other_side{};            // regions on either side (indices into apex)
+  std::array<std::array<int, 3>, 5> crack{};  // coded points
+  std::array<int, 5> side{}, other_side{};    // regions on either side (indices into apex)
 };
 
 template <class Scalar>
@@ -397,7 +397,8 @@ Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::
   // Four owners: every face has three, and the crack is the cone from the interior point.
   for (int f = 0; f < 4; ++f) {
     const auto& corner = kTetFaces[static_cast<size_t>(f)];
-    for (int k = 0; k < 3; ++k) area += detail::triangle_area(cut.interior, cut.face[f], cut.edge[corner[static_cast<size_t>(k)]][corner[static_cast<size_t>((k + 1) % 3)]]);
+    for (int k = 0; k < 3; ++k)
+      area += detail::triangle_area(cut.interior, cut.face[f], cut.edge[corner[static_cast<size_t>(k)]][corner[static_cast<size_t>((k + 1) % 3)]]);
   }
   return area;
 }
@@ -407,12 +408,12 @@ Scalar split_crack_area(const std::array<int, 4>& node, const std::array<Eigen::
 /// Bisector placement. Writes the result into `out`; with `cracks_only` the sub-tets and face
 /// triangles are skipped (for the crack area alone).
 template <class Scalar, class OwnerPoint>
-void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x,
-               const std::array<int, 4>& owner, OwnerPoint&& owner_point, const SplitSettings& settings, TetSplit<Scalar>& out,
-               bool cracks_only = false) {
+void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::Matrix<Scalar, 3, 1>, 4>& x, const std::array<int, 4>& owner,
+               OwnerPoint&& owner_point, const SplitSettings& settings, TetSplit<Scalar>& out, bool cracks_only = false) {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   out.num_points = out.num_sub_tets = out.num_face_triangles = out.num_cracks = 0;
-  for (int i = 0; i < 4; ++i) out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Node, node[static_cast<size_t>(i)], -1, -1}, x[static_cast<size_t>(i)]};
+  for (int i = 0; i < 4; ++i)
+    out.points[static_cast<size_t>(out.num_points++)] = {{SplitPointKind::Node, node[static_cast<size_t>(i)], -1, -1}, x[static_cast<size_t>(i)]};
 
   const detail::CutPoints<Scalar> cut = detail::place_cut_points<Scalar>(node, x, owner, owner_point, settings);
   int edge_point[4][4];
@@ -423,7 +424,8 @@ void split_tet(int tet, const std::array<int, 4>& node, const std::array<Eigen::
       if (owner[static_cast<size_t>(i)] == owner[static_cast<size_t>(j)]) continue;
       edge_point[i][j] = edge_point[j][i] = out.num_points;
       out.points[static_cast<size_t>(out.num_points++)] = {
-          {SplitPointKind::Edge, std::min(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), std::max(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), -1},
+          {SplitPointKind::Edge, std::min(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]),
+           std::max(node[static_cast<size_t>(i)], node[static_cast<size_t>(j)]), -1},
           cut.edge[i][j]};
     }
   auto& face_point = out.face_points;

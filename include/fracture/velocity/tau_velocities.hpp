@@ -25,10 +25,10 @@ struct RigidMotion {
 /// The tau solve and the resulting piece velocities.
 template <class Scalar = double>
 struct TauVelocities {
-  double tau = 0;      ///< (s): impulse per unit crack force
-  double a = 0;        ///< quadratic coefficient of Delta E_K(tau) (J/s^2)
-  double b = 0;        ///< linear coefficient (J/s): zero to rounding when pieces start from one rigid motion
-  double released = 0; ///< E_S - E_F that the pieces receive (J), 0 when negative
+  double tau = 0;                                             ///< (s): impulse per unit crack force
+  double a = 0;                                               ///< quadratic coefficient of Delta E_K(tau) (J/s^2)
+  double b = 0;                                               ///< linear coefficient (J/s): zero to rounding when pieces start from one rigid motion
+  double released = 0;                                        ///< E_S - E_F that the pieces receive (J), 0 when negative
   std::vector<Eigen::Matrix<Scalar, 3, 1>> linear_velocity;   ///< per piece, of its centre of mass (m/s)
   std::vector<Eigen::Matrix<Scalar, 3, 1>> angular_velocity;  ///< per piece (rad/s)
 };
@@ -94,8 +94,10 @@ TauVelocities<Scalar> tau_velocities(const std::vector<const TriMesh<Scalar>*>& 
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)
 namespace fracture {
-FRACTURE_EXTERN_TEMPLATE_FRACTURE TauVelocities<double> tau_velocities<double>(const std::vector<const TriMesh<double>*>&, const std::vector<const std::vector<int>*>&,
-    const std::vector<Eigen::Matrix3d>&, const std::vector<MassProperties<double>>&,
-    const RigidMotion<double>&, double);
+FRACTURE_EXTERN_TEMPLATE_FRACTURE TauVelocities<double> tau_velocities<double>(const std::vector<const TriMesh<double>*>&,
+                                                                               const std::vector<const std::vector<int>*>&,
+                                                                               const std::vector<Eigen::Matrix3d>&,
+                                                                               const std::vector<MassProperties<double>>&, const RigidMotion<double>&,
+                                                                               double);
 }  // namespace fracture
 #endif

@@ -20,7 +20,7 @@ struct ConvexHull {
   /// counter-clockwise seen from outside. face_offsets has planes.size() + 1 entries.
   std::vector<int> face_offsets;
   std::vector<int> face_vertices;
-  double margin = 0;        ///< (m) the engine's collision margin this hull was shrunk by
+  double margin = 0;  ///< (m) the engine's collision margin this hull was shrunk by
   /// (m) distance from the body frame's origin (the centre of mass) to the nearest face of the
   /// collision surface (the polytope's nearest plane + margin); <= 0 when the origin is outside.
   double inner_radius = 0;

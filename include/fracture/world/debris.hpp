@@ -22,7 +22,7 @@ enum class DustPolicy {
 
 /// FractureSystemSettings::debris. Sizes are bounding-box diagonals (m); times are simulated (s).
 struct DebrisSettings {
-  double dust_size = 0.02;               ///< (m) smaller pieces are dust
+  double dust_size = 0.02;  ///< (m) smaller pieces are dust
   DustPolicy dust = DustPolicy::Remove;
   /// (m) smaller pieces are small debris: they collide with everything but each other
   /// (RigidBodyDesc::small_debris); 0: off.
@@ -31,8 +31,8 @@ struct DebrisSettings {
   /// slower than rest_speed (its centre, and its rim by its angular velocity): an engine keeps a
   /// heap of debris awake while any piece of it jitters, so its own sleep comes late or never.
   double remove_after_sleep = 1.0;
-  double rest_speed = 0.05;         ///< (m/s)
-  double max_lifetime = 0;          ///< (s) a piece older than this is removed; 0: never
+  double rest_speed = 0.05;  ///< (m/s)
+  double max_lifetime = 0;   ///< (s) a piece older than this is removed; 0: never
 
   /// No policy: every piece a full body that collides with all and stays (max_debris still holds).
   static DebrisSettings keep_all() {
@@ -48,9 +48,9 @@ namespace detail {
 class DebrisTable {
  public:
   struct Entry {
-    long long born = 0;        // update() count at creation
-    double size = 0;           // bounding-box diagonal (m)
-    double asleep_for = 0;     // (s) of continuous rest
+    long long born = 0;     // update() count at creation
+    double size = 0;        // bounding-box diagonal (m)
+    double asleep_for = 0;  // (s) of continuous rest
   };
 
   void add(BodyId id, long long step, double size) { entries_[id] = Entry{step, size, 0.0}; }

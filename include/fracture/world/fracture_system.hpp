@@ -67,16 +67,16 @@ using Mesher = std::function<Result<TetMesh<double>>(const TriMesh<double>& surf
 struct BreakableDesc {
   TetMesh<double> mesh;
   TriMesh<double> surface;
-  Material material;                  ///< SI (see material_by_name for presets)
-  FractureSettings fracture;          ///< per event; its seed is mixed with the event number
-  int target_tets = 0;                ///< surface input: tets to mesh with; 0: chosen from the scene's tet budget by size
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< where the rest frame's origin is in the world (m)
+  Material material;                                   ///< SI (see material_by_name for presets)
+  FractureSettings fracture;                           ///< per event; its seed is mixed with the event number
+  int target_tets = 0;                                 ///< surface input: tets to mesh with; 0: chosen from the scene's tet budget by size
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< where the rest frame's origin is in the world (m)
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< rest frame -> world
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< of the centre of mass (m/s)
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< (rad/s)
-  double friction = 0.5;     ///< (dimensionless)
-  double restitution = 0.0;  ///< (dimensionless)
-  std::string name = "body"; ///< for error messages (e.g. the file the surface came from)
+  double friction = 0.5;                                            ///< (dimensionless)
+  double restitution = 0.0;                                         ///< (dimensionless)
+  std::string name = "body";                                        ///< for error messages (e.g. the file the surface came from)
 };
 
 /// How the system decides and what it may spend. Every budget, when reached, is reported in
@@ -104,7 +104,7 @@ struct FractureSystemSettings {
   /// Linear by default: contacts are taken into the body's rest frame, so no rigid rotation
   /// reaches the solve. No equilibrium residual: nothing here reads it (a force pass per impact).
   SolveSettings solve = BreakSettings{}.solve;
-  PrepareSettings prepare; ///< solver backend of the factorization
+  PrepareSettings prepare;    ///< solver backend of the factorization
   PieceShapeSettings shapes;  ///< pieces' collision hulls (the margin is the World's collision_margin())
   // --- threads and latency ---
   /// Threads of the system's own pool when `executor` is null: -1, one per hardware thread; 0, none
@@ -135,7 +135,7 @@ struct FractureSystemSettings {
   /// Live pieces created by the system: beyond it the oldest (and, among pieces of one age, the
   /// smallest) are removed to make room for new ones.
   int max_debris = 2000;
-  int max_depth = 2;              ///< pieces of depth >= max_depth never break again (registered bodies: depth 0)
+  int max_depth = 2;                ///< pieces of depth >= max_depth never break again (registered bodies: depth 0)
   double min_breakable_size = 0.1;  ///< (m) bounding-box diagonal: smaller pieces are plain rigid bodies
   long long tet_budget = 300000;    ///< prepared tets over the whole scene
   int max_tets_per_body = 20000;    ///< surface input: the most tets one body gets from the budget
@@ -149,7 +149,7 @@ struct FractureSystemSettings {
   /// Bounds the simulation thread's cost per step, but which step a piece enters then depends on
   /// the machine.
   double max_insert_ms_per_step = 0;
-  DebrisSettings debris;            ///< what enters the engine, and when debris leaves it
+  DebrisSettings debris;  ///< what enters the engine, and when debris leaves it
   // --- preparation ---
   /// Mesh and factorize registered bodies on the workers (add_body returns at once; the body is
   /// an unbreakable rigid body until its preparation is done; wait_until_prepared() waits).
@@ -161,7 +161,7 @@ struct FractureSystemSettings {
   /// ahead holds its factorization from its swap on (the tet budget counts it when it is hit).
   /// 0: never ahead.
   int prepare_pieces_ahead_min_tets = 1000;
-  Mesher mesher;                   ///< for bodies given by their surface
+  Mesher mesher;  ///< for bodies given by their surface
 };
 
 class FractureSystem {
@@ -253,20 +253,20 @@ class FractureSystem {
     void give(std::unique_ptr<BreakScratch> s);
   };
   struct Breakable {
-    std::shared_ptr<PreparedBody<double>> prepared;  // null until prepared
-    std::shared_ptr<PrepareJob> job;                 // a preparation on the workers
+    std::shared_ptr<PreparedBody<double>> prepared;    // null until prepared
+    std::shared_ptr<PrepareJob> job;                   // a preparation on the workers
     std::shared_ptr<const TetMesh<double>> lazy_mesh;  // a piece's mesh, prepared when first hit hard
     std::shared_ptr<detail::SharedPreparation> ahead;  // its preparation, started on the workers after the swap
-    std::string name;  // BreakableDesc::name, and ", piece k" per generation: for its messages
+    std::string name;                                  // BreakableDesc::name, and ", piece k" per generation: for its messages
     Material material;
     FractureSettings fracture;
     detail::RestFrame frame;
     int depth = 0;
     double friction = 0.5, restitution = 0;  // passed on to the pieces
     std::uint64_t group = 0;                 // sibling group of a piece (0: a registered body)
-    long long tets = 0;  // counted in prepared_tets_ once prepared
-    bool breaking = false;  // an impact on it is in flight: further impacts are ignored
-    std::shared_ptr<Rehearsal> rehearsal;  // its warm-up run, if one was posted
+    long long tets = 0;                      // counted in prepared_tets_ once prepared
+    bool breaking = false;                   // an impact on it is in flight: further impacts are ignored
+    std::shared_ptr<Rehearsal> rehearsal;    // its warm-up run, if one was posted
     // Its velocities (world) at the end of the last update() without a contact: before an impact.
     Eigen::Vector3d last_velocity = Eigen::Vector3d::Zero(), last_angular_velocity = Eigen::Vector3d::Zero();
     long long last_free = std::numeric_limits<long long>::min() / 2;  // update() count of those velocities
@@ -276,13 +276,13 @@ class FractureSystem {
   struct Candidate {
     BodyId body, other;
     double other_inverse_mass = 0;
-    double other_impulse = -1;      // |impulse| of the strongest contact with `other`
-    std::vector<Contact> contacts;  // of the strongest step, rest frame of the body: impulse received, normal into it
-    std::vector<Contact> touched;   // of every step, rest frame (ContactShare::Stiffness: where the body touched)
+    double other_impulse = -1;                                     // |impulse| of the strongest contact with `other`
+    std::vector<Contact> contacts;                                 // of the strongest step, rest frame of the body: impulse received, normal into it
+    std::vector<Contact> touched;                                  // of every step, rest frame (ContactShare::Stiffness: where the body touched)
     Eigen::Matrix3d first_rotation = Eigen::Matrix3d::Identity();  // rest to world at the first step
-    double peak = 0;                // |impulse| of that step (N s)
-    Eigen::Vector3d impulse = Eigen::Vector3d::Zero();       // total, world (N s)
-    Eigen::Vector3d point_sum = Eigen::Vector3d::Zero();     // world points weighted by |impulse|
+    double peak = 0;                                               // |impulse| of that step (N s)
+    Eigen::Vector3d impulse = Eigen::Vector3d::Zero();             // total, world (N s)
+    Eigen::Vector3d point_sum = Eigen::Vector3d::Zero();           // world points weighted by |impulse|
     double weight = 0;
     Eigen::Vector3d v0 = Eigen::Vector3d::Zero(), w0 = Eigen::Vector3d::Zero();  // before the first step, world
     Eigen::Vector3d other_v0 = Eigen::Vector3d::Zero();
@@ -296,11 +296,11 @@ class FractureSystem {
     long long insert_step = 0;  // update() count at which its pieces are due
     long long decided_step = 0;
     std::shared_ptr<BreakJob> job;
-    FractureEvent event;        // what is known at the decision
-    RigidMotion<double> motion; // the rest-frame motion the pipeline started the pieces from
+    FractureEvent event;                 // what is known at the decision
+    RigidMotion<double> motion;          // the rest-frame motion the pipeline started the pieces from
     std::shared_ptr<BrokenBody> broken;  // set when the result broke the body (settled)
-    int bodies = 0;             // bodies its pieces need (dust excluded)
-    bool finished = false;      // nothing left to do (reported, or dropped)
+    int bodies = 0;                      // bodies its pieces need (dust excluded)
+    bool finished = false;               // nothing left to do (reported, or dropped)
   };
 
   BodyId create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world, const Eigen::Vector3d& world_center,
@@ -318,9 +318,8 @@ class FractureSystem {
   BreakSettings break_settings(const Breakable& b) const;
   void warm_up(Breakable& b);
   static BreakOutput run_pipeline(const std::shared_ptr<PreparedBody<double>>& prepared, const std::shared_ptr<const TetMesh<double>>& lazy,
-                                  const std::shared_ptr<detail::SharedPreparation>& ahead,
-                                  const Material& material, const PrepareSettings& prepare, const BreakInput& input, const BreakSettings& settings,
-                                  ScratchPool& scratch, Executor* executor);
+                                  const std::shared_ptr<detail::SharedPreparation>& ahead, const Material& material, const PrepareSettings& prepare,
+                                  const BreakInput& input, const BreakSettings& settings, ScratchPool& scratch, Executor* executor);
   Result<BodyId> add_unnamed_body(const BreakableDesc& desc);
   ImpactInput impact_input(Candidate& c, const Breakable& b, const BodyState& state, double& removed, FractureEvent& event) const;
   void settle(InFlight& f);
@@ -349,7 +348,7 @@ class FractureSystem {
   std::vector<ReportedWarning> pending_warnings_;
   std::shared_ptr<ScratchPool> scratch_ = std::make_shared<ScratchPool>();
   StepReport report_;
-  Executor* executor_ = nullptr;     // settings_.executor or pool_.get()
+  Executor* executor_ = nullptr;      // settings_.executor or pool_.get()
   std::unique_ptr<ThreadPool> pool_;  // last: joined first
 };
 
@@ -449,8 +448,7 @@ FRACTURE_INLINE int FractureSystem::target_tets_for(double volume) const {
 
 FRACTURE_INLINE BodyId FractureSystem::create_rigid(const PieceShape& shape, double mass, const Eigen::Matrix3d& rest_to_world,
                                                     const Eigen::Vector3d& world_center, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-                                                    double friction, double restitution, std::uint64_t group,
-                                                    const std::string& name) {
+                                                    double friction, double restitution, std::uint64_t group, const std::string& name) {
   RigidBodyDesc d;
   d.hulls = shape.hulls;
   d.parts = shape.clouds;
@@ -483,8 +481,7 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
   const double Gc = desc.fracture.toughness > 0 ? desc.fracture.toughness : desc.material.toughness;
   if (!(Gc > 0) || !std::isfinite(Gc)) return Error{ErrorCode::InvalidArgument, "add_body: toughness Gc must be positive and finite"};
   if (!(desc.fracture.eta > 0 && desc.fracture.eta < 1)) return Error{ErrorCode::InvalidArgument, "add_body: eta must lie in (0, 1)"};
-  if (!desc.position.allFinite() || !desc.orientation.coeffs().allFinite() || !desc.linear_velocity.allFinite() ||
-      !desc.angular_velocity.allFinite())
+  if (!desc.position.allFinite() || !desc.orientation.coeffs().allFinite() || !desc.linear_velocity.allFinite() || !desc.angular_velocity.allFinite())
     return Error{ErrorCode::NonFiniteValue, "add_body: the pose or velocity contains NaN or Inf"};
   if (std::abs(desc.orientation.norm() - 1) > 1e-6) return Error{ErrorCode::InvalidArgument, "add_body: orientation must be a unit quaternion"};
   const bool from_surface = desc.mesh.num_tets() == 0;
@@ -503,8 +500,8 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
     b.frame.center = shape.center;
     b.frame.axes = shape.axes;
     b.frame.moments = shape.moments;
-    return create_rigid(shape, mass.mass, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity,
-                        desc.angular_velocity, desc.friction, desc.restitution, 0, desc.name);
+    return create_rigid(shape, mass.mass, rest_to_world, desc.position + rest_to_world * mass.center, desc.linear_velocity, desc.angular_velocity,
+                        desc.friction, desc.restitution, 0, desc.name);
   };
   const PrepareSettings prepare = settings_.prepare;
   const Material material = desc.material;
@@ -526,10 +523,11 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
       std::vector<Eigen::Vector3d> hull(static_cast<size_t>(closed->num_vertices()));
       for (int i = 0; i < closed->num_vertices(); ++i) hull[static_cast<size_t>(i)] = closed->vertices.row(i).transpose();
       const BodyId body = create(detail::hull_shape(hull, mass, shapes.hull), mass);
-      if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
+      if (!body.valid())
+        return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
       if (target < settings_.min_tets_per_body) {
-        pending_budgets_.push_back({Budget::Tets, "tet budget: a body left unbreakable (its share would be " + std::to_string(target) + " tets, under " +
-                                   std::to_string(settings_.min_tets_per_body) + ")"});
+        pending_budgets_.push_back({Budget::Tets, "tet budget: a body left unbreakable (its share would be " + std::to_string(target) +
+                                                      " tets, under " + std::to_string(settings_.min_tets_per_body) + ")"});
         return body;
       }
       const Mesher mesher = settings_.mesher;
@@ -560,7 +558,8 @@ FRACTURE_INLINE Result<BodyId> FractureSystem::add_unnamed_body(const BreakableD
   const MassProperties<double> mass = mass_properties(mesh, desc.material.density);
   if (!(mass.volume > 0) || !mass.inertia.allFinite()) return Error{ErrorCode::DegenerateElement, "add_body: the mesh has no volume"};
   const BodyId body = create(piece_shape(mesh, mass, principal_frame<double>(mass.inertia), shapes), mass);
-  if (!body.valid()) return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
+  if (!body.valid())
+    return Error{ErrorCode::InvalidArgument, "add_body: the World refused the rigid body of '" + desc.name + "': " + world_.last_error()};
   if (on_worker) {
     b.job = post_preparation([mesh, prepare, material]() { return prepare_body(mesh, material, prepare); });
   } else if (Status s = attach(body, b, prepare_body(mesh, desc.material, settings_.prepare)); !s) {
@@ -685,8 +684,11 @@ FRACTURE_INLINE void FractureSystem::collect_candidates(std::vector<Candidate>& 
     // An engine's NaN/Inf (or a negative inverse mass) never reaches the load: the event is
     // dropped and, when it touches a breakable body, reported.
     auto inverse_mass_ok = [](double w) { return w >= 0 && std::isfinite(w); };
-    const char* bad = !e.impulse.allFinite() ? "impulse" : !e.point.allFinite() ? "point" : !e.normal.allFinite() ? "normal"
-                      : !inverse_mass_ok(e.inverse_mass_a) || !inverse_mass_ok(e.inverse_mass_b) ? "inverse mass" : nullptr;
+    const char* bad = !e.impulse.allFinite()                                                     ? "impulse"
+                      : !e.point.allFinite()                                                     ? "point"
+                      : !e.normal.allFinite()                                                    ? "normal"
+                      : !inverse_mass_ok(e.inverse_mass_a) || !inverse_mass_ok(e.inverse_mass_b) ? "inverse mass"
+                                                                                                 : nullptr;
     if (bad) {
       if ((bodies_.count(e.a) || bodies_.count(e.b)) && bad_events++ == 0)
         first_bad = std::string(bad) + " of a contact between bodies " + std::to_string(e.a.index) + " and " + std::to_string(e.b.index);
@@ -864,8 +866,8 @@ FRACTURE_INLINE FractureSystem::BreakOutput FractureSystem::run_pipeline(const s
                                                                          const std::shared_ptr<const TetMesh<double>>& lazy,
                                                                          const std::shared_ptr<detail::SharedPreparation>& ahead,
                                                                          const Material& material, const PrepareSettings& prepare,
-                                                                         const BreakInput& input, const BreakSettings& settings,
-                                                                         ScratchPool& scratch, Executor* executor) {
+                                                                         const BreakInput& input, const BreakSettings& settings, ScratchPool& scratch,
+                                                                         Executor* executor) {
   BreakOutput out;
   try {
     std::shared_ptr<PreparedBody<double>> body = prepared;
@@ -912,8 +914,8 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
     }
     if (!b.lazy_mesh) return false;  // its preparation failed before: unbreakable
     if (prepared_tets_ + b.lazy_mesh->num_tets() > settings_.tet_budget) {
-      report_.budgets.push_back({Budget::Tets, "tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(b.lazy_mesh->num_tets()) + " > " +
-                                std::to_string(settings_.tet_budget) + " prepared tets; a piece was not evaluated"});
+      report_.budgets.push_back({Budget::Tets, "tet budget: " + std::to_string(prepared_tets_) + " + " + std::to_string(b.lazy_mesh->num_tets()) +
+                                                   " > " + std::to_string(settings_.tet_budget) + " prepared tets; a piece was not evaluated"});
       report_.unbroken.push_back({c.body, c.speed_change, 0, HoldReason::TetBudget, "tet budget"});
       return false;
     }
@@ -945,8 +947,8 @@ FRACTURE_INLINE bool FractureSystem::decide(Candidate& c) {
   bs.max_pieces = std::max(2, std::min(settings_.max_pieces_per_event, settings_.max_debris + (debris_.contains(c.body) ? 1 : 0)));
   if (bs.max_pieces < bs.fracture.max_points)
     report_.budgets.push_back(bs.max_pieces < settings_.max_pieces_per_event
-                                  ? BudgetReached{Budget::Debris, "debris: " + std::to_string(settings_.max_debris) + " live pieces; this event may make " +
-                                                                      std::to_string(bs.max_pieces)}
+                                  ? BudgetReached{Budget::Debris, "debris: " + std::to_string(settings_.max_debris) +
+                                                                      " live pieces; this event may make " + std::to_string(bs.max_pieces)}
                                   : BudgetReached{Budget::PiecesPerEvent, "pieces per event: " + std::to_string(bs.max_pieces)});
 
   f.job = std::make_shared<BreakJob>();
@@ -1209,8 +1211,8 @@ FRACTURE_INLINE void FractureSystem::make_room(int count) {
   };
   const std::vector<BodyId> victims = debris_.oldest_smallest(excess, in_flight);
   for (BodyId id : victims) remove_debris(id);
-  report_.budgets.push_back({Budget::Debris, "debris: " + std::to_string(settings_.max_debris) + " live pieces; the " + std::to_string(victims.size()) +
-                            " oldest removed"});
+  report_.budgets.push_back({Budget::Debris, "debris: " + std::to_string(settings_.max_debris) + " live pieces; the " +
+                                                 std::to_string(victims.size()) + " oldest removed"});
 }
 
 FRACTURE_INLINE void FractureSystem::remove_debris(BodyId id) {
@@ -1262,7 +1264,7 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
     for (Candidate& c : candidates) {
       if (decided >= settings_.max_events_per_step) {
         report_.budgets.push_back({Budget::EventsPerStep, "events per step: " + std::to_string(settings_.max_events_per_step) + " reached, " +
-                                  std::to_string(candidates.size() - static_cast<size_t>(decided)) + " impacts skipped"});
+                                                              std::to_string(candidates.size() - static_cast<size_t>(decided)) + " impacts skipped"});
         break;
       }
       if (decide(c)) ++decided;
@@ -1287,7 +1289,8 @@ FRACTURE_INLINE const StepReport& FractureSystem::update() noexcept {
     report_.in_flight = static_cast<int>(in_flight_.size());
     if (report_.deferred_pieces > 0)
       report_.budgets.push_back({Budget::Insertion, "insertion: " + std::to_string(report_.deferred_pieces) + " pieces wait for the next step (" +
-                                (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") + ")"});
+                                                        (settings_.max_insert_ms_per_step > 0 ? "max_insert_ms_per_step" : "max_inserts_per_step") +
+                                                        ")"});
     apply_debris_policy();
     remember_velocities(touching);
   } catch (const std::exception& e) {

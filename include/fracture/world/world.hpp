@@ -51,12 +51,12 @@ struct BodyId {
 
 /// A body's state as the engine has it.
 struct BodyState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                  ///< centre of mass (m)
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();     ///< body frame -> world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();           ///< of the centre of mass (m/s)
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();          ///< (rad/s)
-  double mass = std::numeric_limits<double>::infinity();               ///< (kg); infinity: static or kinematic
-  Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();         ///< about the centre of mass, body axes (kg m^2)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< centre of mass (m)
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body frame -> world
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< of the centre of mass (m/s)
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< (rad/s)
+  double mass = std::numeric_limits<double>::infinity();            ///< (kg); infinity: static or kinematic
+  Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();      ///< about the centre of mass, body axes (kg m^2)
   bool asleep = false;  ///< the engine has deactivated the body (it rests; Bullet: !isActive(), true for static bodies; ODE: disabled)
 };
 
@@ -84,9 +84,9 @@ struct RigidBodyDesc {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body frame -> world
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< (m/s)
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< (rad/s)
-  double friction = 0.5;     ///< Coulomb coefficient (dimensionless)
-  double restitution = 0.0;  ///< (dimensionless)
-  std::uint64_t sibling_group = 0;  ///< non-zero: see the header comment (pieces of one fracture share one)
+  double friction = 0.5;                                            ///< Coulomb coefficient (dimensionless)
+  double restitution = 0.0;                                         ///< (dimensionless)
+  std::uint64_t sibling_group = 0;                                  ///< non-zero: see the header comment (pieces of one fracture share one)
   /// Small debris never collides with other small debris (it still collides with everything
   /// else): the engine's cost of a heap of crumbs is then that of the crumbs alone.
   bool small_debris = false;
@@ -97,13 +97,13 @@ struct RigidBodyDesc {
 
 /// One contact point that carried an impulse during the steps since the last clear.
 struct ContactEvent {
-  BodyId a, b;                     ///< the two bodies; invalid for a body the adapter does not track (e.g. a user's static ground)
-  double inverse_mass_a = 0;       ///< (1/kg); 0: static, kinematic or infinitely heavy
-  double inverse_mass_b = 0;       ///< (1/kg)
+  BodyId a, b;                                        ///< the two bodies; invalid for a body the adapter does not track (e.g. a user's static ground)
+  double inverse_mass_a = 0;                          ///< (1/kg); 0: static, kinematic or infinitely heavy
+  double inverse_mass_b = 0;                          ///< (1/kg)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< (m), on a's surface
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();   ///< unit, from b towards a
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  ///< received by a (normal and friction) in one step (N·s); b receives -impulse
-  int step = 0;                    ///< which engine (sub)step since the last clear, from 0
+  int step = 0;                                       ///< which engine (sub)step since the last clear, from 0
 };
 
 /// A view of the contact events, valid until the next step or clear.

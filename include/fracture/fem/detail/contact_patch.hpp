@@ -26,9 +26,9 @@ Eigen::Vector3d rest_node(const PreparedBody<Scalar>& body, int i) {
 
 /// A point of the body's surface and the contact's normal there.
 struct SurfacePoint {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // on the surface (m)
-  Eigen::Vector3d outward = Eigen::Vector3d::Zero(); // the face's outward normal
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // the contact normal, into the body
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // on the surface (m)
+  Eigen::Vector3d outward = Eigen::Vector3d::Zero();  // the face's outward normal
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // the contact normal, into the body
   int face = -1;
   double edge = 0;      // the longest edge of the face (m): the mesh's scale there
   double distance = 0;  // from the given point to the surface (m)
@@ -47,7 +47,8 @@ Result<SurfacePoint> project_onto_surface(const PreparedBody<Scalar>& body, cons
   s.normal = normal.squaredNorm() > 0 ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d(-s.outward);
   s.distance = static_cast<double>(hit.distance);
   for (int k = 0; k < 3; ++k)
-    s.edge = std::max(s.edge, (rest_node(body, body.mesh.boundary_faces(hit.face, k)) - rest_node(body, body.mesh.boundary_faces(hit.face, (k + 1) % 3))).norm());
+    s.edge = std::max(
+        s.edge, (rest_node(body, body.mesh.boundary_faces(hit.face, k)) - rest_node(body, body.mesh.boundary_faces(hit.face, (k + 1) % 3))).norm());
   return s;
 }
 
@@ -133,7 +134,8 @@ Result<ContactPatch> hertz_contact(const PreparedBody<Scalar>& body, const Impac
     patch.contact_time = input.contact_time;
   } else {
     if (!(patch.approach_speed > 0))
-      return Error{ErrorCode::InvalidArgument, "impact: a contact has no approach speed (an infinite effective mass): no Hertz contact time (set contact_time)"};
+      return Error{ErrorCode::InvalidArgument,
+                   "impact: a contact has no approach speed (an infinite effective mass): no Hertz contact time (set contact_time)"};
     patch.contact_time = hertz_contact_time(patch.effective_mass, h.effective_modulus, patch.effective_radius, patch.approach_speed);
   }
   patch.force = impulse / patch.contact_time;
@@ -148,7 +150,7 @@ struct PatchWeights {
   std::vector<int> nodes;
   std::vector<double> w;
   double W = 0;
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();  // sum w_i r_i
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();                    // sum w_i r_i
   std::optional<Eigen::FullPivLU<Eigen::Matrix3d>> moment_solve;  // of J_c; none for a single node (no correction)
 
   /// Adds the nodal forces of F to `f`.

@@ -162,7 +162,7 @@ inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& r) {
 
 /// How the total force was shared.
 struct StiffnessShare {
-  std::vector<Eigen::Vector3d> forces;  // F_j per region (zero for a dropped one)
+  std::vector<Eigen::Vector3d> forces;                     // F_j per region (zero for a dropped one)
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();        // M = (p - c) × F about the centre
   Eigen::Vector3d action_point = Eigen::Vector3d::Zero();  // p, least_rotation_point of the regions kept
   ForceRows inertial;                                      // the d'Alembert loads of F and M
@@ -203,7 +203,8 @@ Result<StiffnessShare> share_by_stiffness(const PreparedBody<Scalar>& body, cons
     out.forces[0] = F;
     return out;
   }
-  if (!body.system.factored()) return Error{ErrorCode::InvalidArgument, "impact: the stiffness share needs the body's support factorization (prepare with factorize)"};
+  if (!body.system.factored())
+    return Error{ErrorCode::InvalidArgument, "impact: the stiffness share needs the body's support factorization (prepare with factorize)"};
   const SupportFrame<Scalar> frame{body.system.dofs};
   using Block = typename LinearSolver<Scalar>::Matrix;
   // Column 0: the d'Alembert loads; 1 + 3 j + k: a unit force along axis k at patch j. One block solve.
@@ -239,7 +240,8 @@ Result<StiffnessShare> share_by_stiffness(const PreparedBody<Scalar>& body, cons
       const Eigen::Vector3d r = regions[i].at.point - c;
       for (int jj = 0; jj < a; ++jj)
         for (int k = 0; k < 3; ++k)
-          S.block<3, 1>(3 * ii, 3 * jj + k) = compliance[static_cast<std::size_t>(active[static_cast<std::size_t>(jj)])][static_cast<std::size_t>(k)][i] * fs / ds;
+          S.block<3, 1>(3 * ii, 3 * jj + k) =
+              compliance[static_cast<std::size_t>(active[static_cast<std::size_t>(jj)])][static_cast<std::size_t>(k)][i] * fs / ds;
       S.block<3, 3>(3 * ii, 3 * a) = Eigen::Matrix3d::Identity();
       S.block<3, 3>(3 * ii, 3 * a + 3) = -cross_matrix(r) / L;
       rhs.segment<3>(3 * ii) = -base[i] / ds;

@@ -47,8 +47,7 @@ inline Status read_text_file(const std::string& path, std::string& text) {
   std::error_code ec;
   const std::filesystem::path p(path);
   if (!std::filesystem::exists(p, ec)) return {ErrorCode::FileNotFound, "cannot open '" + path + "': no such file"};
-  if (std::filesystem::is_directory(p, ec))
-    return {ErrorCode::FileNotFound, "cannot read '" + path + "': it is a directory"};
+  if (std::filesystem::is_directory(p, ec)) return {ErrorCode::FileNotFound, "cannot read '" + path + "': it is a directory"};
   std::ifstream in(p, std::ios::binary);
   if (!in) return {ErrorCode::FileNotFound, "cannot open '" + path + "' for reading"};
   in.seekg(0, std::ios::end);
@@ -57,11 +56,9 @@ inline Status read_text_file(const std::string& path, std::string& text) {
   if (size < 0 || !in) return {ErrorCode::FileNotFound, "cannot read '" + path + "': not a seekable file"};
   text.assign(static_cast<size_t>(size), '\0');
   if (size > 0) in.read(&text[0], static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size))
-    return {ErrorCode::TruncatedFile, "cannot read '" + path + "': read stopped early"};
+  if (in.gcount() != static_cast<std::streamsize>(size)) return {ErrorCode::TruncatedFile, "cannot read '" + path + "': read stopped early"};
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
-  if (text.find_first_not_of(" \t\r\n\f\v") == std::string::npos)
-    return {ErrorCode::EmptyFile, "'" + path + "' is empty"};
+  if (text.find_first_not_of(" \t\r\n\f\v") == std::string::npos) return {ErrorCode::EmptyFile, "'" + path + "' is empty"};
   return {};
 }
 
@@ -141,9 +138,7 @@ class TextCursor {
     }
     if (pos_ >= text_.size()) return false;
     const size_t start = pos_;
-    while (pos_ < text_.size() && text_[pos_] != '\n' && !is_blank(text_[pos_]) &&
-           !(comment_ != '\0' && text_[pos_] == comment_))
-      ++pos_;
+    while (pos_ < text_.size() && text_[pos_] != '\n' && !is_blank(text_[pos_]) && !(comment_ != '\0' && text_[pos_] == comment_)) ++pos_;
     last_line_ = line_;
     token = text_.substr(start, pos_ - start);
     return true;
@@ -174,8 +169,7 @@ inline bool parse_double(std::string_view s, double& out) {
     const bool negative = s.front() == '-';
     const size_t e = s.find_first_of("eE");
     const bool tiny = e != std::string_view::npos && e + 1 < s.size() && s[e + 1] == '-';
-    out = tiny ? (negative ? -0.0 : 0.0)
-               : (negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity());
+    out = tiny ? (negative ? -0.0 : 0.0) : (negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity());
     return true;
   }
   return ec == std::errc();
@@ -197,20 +191,18 @@ inline Error parse_error(const std::string& path, int line, const std::string& w
 
 /// The TruncatedFile error for a file that ends before the `count` `what` its header announces.
 inline Error truncated_error(const std::string& path, long long count, const std::string& what, long long found) {
-  return {ErrorCode::TruncatedFile, "'" + path + "' is truncated: it announces " + std::to_string(count) + " " + what +
-                                        " but ends after " + std::to_string(found)};
+  return {ErrorCode::TruncatedFile,
+          "'" + path + "' is truncated: it announces " + std::to_string(count) + " " + what + " but ends after " + std::to_string(found)};
 }
 
 /// Checks a count announced by a header: a non-negative int, and no more records than the rest
 /// of the file can hold at `min_bytes` each (so a corrupt "1e12 nodes" cannot allocate terabytes).
-inline Status check_count(const std::string& path, int line, long long count, const char* what, size_t remaining,
-                          size_t min_bytes) {
+inline Status check_count(const std::string& path, int line, long long count, const char* what, size_t remaining, size_t min_bytes) {
   if (count < 0 || count > std::numeric_limits<int>::max())
     return parse_error(path, line, "invalid number of " + std::string(what) + " " + std::to_string(count));
   if (static_cast<unsigned long long>(count) > remaining / min_bytes + 1)
-    return Error{ErrorCode::TruncatedFile, "'" + path + "' is truncated: line " + std::to_string(line) + " announces " +
-                                               std::to_string(count) + " " + what + " but only " +
-                                               std::to_string(remaining) + " bytes follow"};
+    return Error{ErrorCode::TruncatedFile, "'" + path + "' is truncated: line " + std::to_string(line) + " announces " + std::to_string(count) + " " +
+                                               what + " but only " + std::to_string(remaining) + " bytes follow"};
   return {};
 }
 

@@ -66,11 +66,9 @@ inline std::string mass_problem(const RigidBodyDesc& d) {
 inline std::string motion_problem(const RigidBodyDesc& d) {
   if (!d.position.allFinite()) return "position " + format_vector(d.position) + " m is not finite";
   if (!d.orientation.coeffs().allFinite() || !(d.orientation.norm() > 0))
-    return "orientation (w " + format_number(d.orientation.w()) + ", xyz " + format_vector(d.orientation.vec()) +
-           ") is not finite and non-zero";
+    return "orientation (w " + format_number(d.orientation.w()) + ", xyz " + format_vector(d.orientation.vec()) + ") is not finite and non-zero";
   if (!d.linear_velocity.allFinite()) return "linear velocity " + format_vector(d.linear_velocity) + " m/s is not finite";
-  if (!d.angular_velocity.allFinite())
-    return "angular velocity " + format_vector(d.angular_velocity) + " rad/s is not finite";
+  if (!d.angular_velocity.allFinite()) return "angular velocity " + format_vector(d.angular_velocity) + " rad/s is not finite";
   if (!(d.friction >= 0) || !std::isfinite(d.friction)) return "friction " + format_number(d.friction) + " is not finite and >= 0";
   if (!(d.restitution >= 0 && d.restitution <= 1)) return "restitution " + format_number(d.restitution) + " is not in [0, 1]";
   return "";

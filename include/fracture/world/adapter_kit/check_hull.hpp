@@ -21,8 +21,7 @@ inline const char* hull_error(const ConvexHull& hull) {
     if (!v.allFinite()) return "a hull vertex is not finite";
   if (hull.planes.size() < 4) return "a hull has fewer than 4 faces";
   for (const auto& p : hull.planes)
-    if (!p.allFinite() || !(std::abs(p.head<3>().norm() - 1) < 1e-6))
-      return "a hull plane is not finite or its normal not unit";
+    if (!p.allFinite() || !(std::abs(p.head<3>().norm() - 1) < 1e-6)) return "a hull plane is not finite or its normal not unit";
   if (hull.face_offsets.size() != hull.planes.size() + 1 || hull.face_offsets.front() != 0 ||
       hull.face_offsets.back() != int(hull.face_vertices.size()))
     return "a hull's face_offsets do not match its planes and face_vertices";

@@ -24,7 +24,8 @@ namespace fracture::adapter_kit {
 inline void in_input_order(detail::QhullFacets& facets) {
   std::vector<int> order(facets.vertices.size());
   for (std::size_t v = 0; v < order.size(); ++v) order[v] = static_cast<int>(v);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return facets.source[static_cast<std::size_t>(a)] < facets.source[static_cast<std::size_t>(b)]; });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return facets.source[static_cast<std::size_t>(a)] < facets.source[static_cast<std::size_t>(b)]; });
   std::vector<int> renamed(order.size());
   detail::QhullFacets out = facets;
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -41,12 +42,10 @@ inline void in_input_order(detail::QhullFacets& facets) {
 /// max_vertices directions, taken in the order of `points` (inside the exact hull). Its vertices
 /// are input points, unrounded. Errors: fewer than 4 points, a non-finite point, no volume, qhull's.
 inline Result<ConvexHull> point_hull(const std::vector<Eigen::Vector3d>& points, int max_vertices) {
-  if (points.size() < 4)
-    return Error{ErrorCode::InvalidArgument, std::to_string(points.size()) + " points, a hull needs at least 4"};
+  if (points.size() < 4) return Error{ErrorCode::InvalidArgument, std::to_string(points.size()) + " points, a hull needs at least 4"};
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite()) return Error{ErrorCode::NonFiniteValue, "point " + std::to_string(i) + " is not finite"};
-  if (const std::string why = detail::no_volume_reason(points); !why.empty())
-    return Error{ErrorCode::FlatSurface, "no volume: " + why};
+  if (const std::string why = detail::no_volume_reason(points); !why.empty()) return Error{ErrorCode::FlatSurface, "no volume: " + why};
   detail::QhullContext qhull;
   if (!qhull.usable()) return Error{ErrorCode::InternalError, "cannot open the null device for qhull's messages"};
   detail::HullRunner run(qhull);

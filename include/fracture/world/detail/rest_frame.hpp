@@ -13,9 +13,9 @@
 namespace fracture::detail {
 
 struct RestFrame {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();        // centre of mass, rest frame (m)
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();      // principal axes (columns), rest frame
-  Eigen::Vector3d moments = Eigen::Vector3d::Zero();       // principal moments (kg m^2)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    // centre of mass, rest frame (m)
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // principal axes (columns), rest frame
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();   // principal moments (kg m^2)
 
   static RestFrame from(const MassProperties<double>& mass) {
     const PrincipalFrame<double> p = principal_frame<double>(mass.inertia);

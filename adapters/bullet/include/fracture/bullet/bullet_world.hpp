@@ -107,7 +107,7 @@ struct BodySettings {
   /// within 20 s at 60 Hz. Isolated debris sleeps 2.0-3.0 s after its drop at either rate.
   double linear_sleeping_threshold = 0.1;   ///< (m/s)
   double angular_sleeping_threshold = 1.0;  ///< (rad/s), raised per body as above
-  bool ccd = true;  ///< continuous collision detection for single-hull bodies (see the header comment)
+  bool ccd = true;                          ///< continuous collision detection for single-hull bodies (see the header comment)
 };
 
 /// fracture::World on a btDiscreteDynamicsWorld. See the header comment for the rules.
@@ -137,11 +137,9 @@ class BulletWorld final : public World {
   /// contact events. Not owned: destroy_body only forgets it. Its id again if already tracked.
   BodyId adopt(btRigidBody* body);
   /// An owned static box: half extents (m), centre (m), Bullet friction and restitution.
-  BodyId add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position, double friction = 1,
-                        double restitution = 1);
+  BodyId add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position, double friction = 1, double restitution = 1);
   /// An owned static plane {x : normal·x = offset}: normal (any length > 0), offset (m).
-  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0, double friction = 1,
-                          double restitution = 1);
+  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0, double friction = 1, double restitution = 1);
 
   /// The Bullet body of a tracked id, nullptr for an invalid or stale one.
   btRigidBody* rigid_body(BodyId id) const;

@@ -105,14 +105,14 @@ namespace fracture::ode {
 
 class OdeWorld final : public World {
  public:
-  static constexpr int kMaxContactsPerPair = 4;       ///< contact points kept per geom pair
+  static constexpr int kMaxContactsPerPair = 4;  ///< contact points kept per geom pair
   /// Hull vertices kept per part: larger hulls are reduced to their extremes along this many
   /// directions (the SAT contact cost grows with the product of the two hulls' edge counts).
   static constexpr unsigned kMaxHullVertices = 64;
-  static constexpr int kMaxRawContacts = 64;          ///< points asked from dCollide before reduction
-  static constexpr double kDefaultFriction = 0.5;     ///< for geoms the adapter knows nothing about
-  static constexpr double kBounceVelocity = 0.1;      ///< (m/s) below this approach speed nothing bounces
-  static constexpr double kSlipVelocity = 1e-6;       ///< (m/s) above this the friction axis follows the slip
+  static constexpr int kMaxRawContacts = 64;            ///< points asked from dCollide before reduction
+  static constexpr double kDefaultFriction = 0.5;       ///< for geoms the adapter knows nothing about
+  static constexpr double kBounceVelocity = 0.1;        ///< (m/s) below this approach speed nothing bounces
+  static constexpr double kSlipVelocity = 1e-6;         ///< (m/s) above this the friction axis follows the slip
   static constexpr double kDefaultStepSize = 1.0 / 60;  ///< (s) step_size() before the first step
 
   /// make_default's world: ERP 0.2 (a fifth of the penetration corrected per step), CFM 1e-5
@@ -229,13 +229,13 @@ class OdeWorld final : public World {
   BodyId adopt(dBodyID body, double friction = kDefaultFriction, double restitution = 0.0);
   /// A static plane n·x = offset (normal n of any length > 0, offset in m), owned by the adapter
   /// and tracked (see the header comment). Invalid id (and last_error()) for bad arguments.
-  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0,
-                          double friction = kDefaultFriction, double restitution = 0.0);
+  BodyId add_ground_plane(const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double offset = 0, double friction = kDefaultFriction,
+                          double restitution = 0.0);
   /// A static box of the given half extents (m) at position (m) and orientation, owned by the
   /// adapter and tracked. Invalid id (and last_error()) for bad arguments.
   BodyId add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position,
-                        const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
-                        double friction = kDefaultFriction, double restitution = 0.0);
+                        const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(), double friction = kDefaultFriction,
+                        double restitution = 0.0);
   /// Friction and restitution of a geom with no tracked body (e.g. the user's static ground).
   void set_material(dGeomID geom, double friction, double restitution);
 
