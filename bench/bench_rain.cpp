@@ -117,12 +117,7 @@ fracture::FractureSystemSettings game_settings(int max_pieces, int max_debris, i
   s.max_events_per_step = max_events;
   s.min_breakable_size = 0.1;
   s.max_depth = 2;
-  s.mesher = [](const fracture::TriMesh<double>& surface, int target) {
-    fracture::TetrahedralizeSettings t;
-    t.target_tets = target;
-    t.measure = false;
-    return fracture::tetrahedralize(surface, t);
-  };
+  s.mesher = fracture::tetrahedralize_to;
   return s;
 }
 

@@ -23,6 +23,7 @@ function(fracture_add_test_executable name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "HEADER_ONLY" "" "")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:fracture_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # shared test helpers: "fem/box_mesh.hpp", ...
   if(NOT arg_HEADER_ONLY)
     fracture_use_compiled(${name} PRIVATE)
   endif()
@@ -79,7 +80,6 @@ fracture_add_test_executable(fracture_tests_fem
   fem/test_shared_preparation.cpp
 )
 target_link_libraries(fracture_tests_fem PRIVATE fracture::fracture)
-target_include_directories(fracture_tests_fem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET fracture::cholmod)
   target_link_libraries(fracture_tests_fem PRIVATE fracture::cholmod)
 endif()

@@ -351,7 +351,7 @@ int main(int argc, char** argv) {
           for (const auto& [strength, cut] : series) {
             std::vector<double> counts;
             const double sigma = strength < 0 ? material->tensile_strength : strength;
-            const char* cut_name = cut == CutPlacement::Midpoint ? "midpoint" : "bisector";
+            const char* cut_name = fracture::to_string(cut);
             bs.fracture.tensile_strength = strength;
             bs.fracture.cut = cut;
             double e_total = 0;  // E_S after the cap (the same for every seed)

@@ -55,12 +55,7 @@ DropResult run_drop(const DropConfig& c) {
   settings.max_tets_per_body = std::max(c.tets, settings.max_tets_per_body);
   settings.worker_threads = c.threads;
   settings.executor = c.executor;
-  settings.mesher = [](const fracture::TriMesh<double>& s, int target) {
-    fracture::TetrahedralizeSettings t;
-    t.target_tets = target;
-    t.measure = false;
-    return fracture::tetrahedralize(s, t);
-  };
+  settings.mesher = fracture::tetrahedralize_to;
   settings.load.share = c.contact_share;
   if (c.tune) c.tune(settings);
   fracture::FractureSystem system(world, settings);

@@ -101,12 +101,9 @@ int run_fracture(const FractureOptions& o) {
   settings.seed = o.seed;
   settings.max_points = o.max_points;
   settings.tensile_strength = o.strength;
-  if (o.cut == "midpoint")
-    settings.cut = CutPlacement::Midpoint;
-  else if (o.cut == "bisector")
-    settings.cut = CutPlacement::Bisector;
-  else
-    return report_bad_input("unknown cut placement '" + o.cut + "' (known: midpoint, bisector)");
+  const Result<CutPlacement> cut = cut_placement_by_name(o.cut);
+  if (!cut) return report_bad_input(cut.error().message);
+  settings.cut = cut.value();
   if (o.toughness != 0 && !(o.toughness > 0 && std::isfinite(o.toughness))) return report_bad_input("--Gc must be a positive number of J/m^2");
   if (o.strength != -1 && !(o.strength >= 0 && std::isfinite(o.strength))) return report_bad_input("--strength must be a number of Pa >= 0");
 

@@ -22,11 +22,7 @@ int main(int argc, char** argv) {
   // Breakable: the adapter, the system (meshing surfaces with OpenVDB), one glass body.
   fracture::bullet::BulletWorld world(dynamics);
   fracture::FractureSystemSettings settings;
-  settings.mesher = [](const fracture::TriMesh<double>& surface, int tets) {
-    fracture::TetrahedralizeSettings t;
-    t.target_tets = tets;
-    return fracture::tetrahedralize(surface, t);
-  };
+  settings.mesher = fracture::tetrahedralize_to;
   fracture::FractureSystem system(world, settings);
   fracture::BreakableDesc cow;
   auto surface = fracture::read_obj(argc > 1 ? argv[1] : FRACTURE_ASSETS_DIR "/spot.obj");

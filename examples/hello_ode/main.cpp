@@ -23,11 +23,7 @@ int main(int argc, char** argv) {
   {
     fracture::ode::OdeWorld world(dynamics, space);
     fracture::FractureSystemSettings settings;
-    settings.mesher = [](const fracture::TriMesh<double>& surface, int tets) {
-      fracture::TetrahedralizeSettings t;
-      t.target_tets = tets;
-      return fracture::tetrahedralize(surface, t);
-    };
+    settings.mesher = fracture::tetrahedralize_to;
     fracture::FractureSystem system(world, settings);
     fracture::BreakableDesc cow;
     auto surface = fracture::read_obj(argc > 1 ? argv[1] : FRACTURE_ASSETS_DIR "/spot.obj");

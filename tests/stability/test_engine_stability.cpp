@@ -13,27 +13,13 @@
 #include "embedded_mesh.hpp"
 #include "energy_ledger.hpp"
 #include "engine_scene.hpp"
+#include "world/small_spot.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 
 namespace {
 
-// A 0.3 m glass spot as a tet mesh (meshed once), z up.
-const fracture::TetMesh<double>& small_spot() {
-  static const fracture::TetMesh<double> mesh = [] {
-    fracture::TriMesh<double> s = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
-    const Eigen::RowVector3d lo = s.vertices.colwise().minCoeff(), hi = s.vertices.colwise().maxCoeff();
-    s.vertices = (s.vertices.rowwise() - 0.5 * (lo + hi)) * (0.3 / (hi - lo).maxCoeff());
-    Eigen::Matrix3d y_up_to_z_up;
-    y_up_to_z_up << 1, 0, 0, 0, 0, -1, 0, 1, 0;
-    s.vertices = s.vertices * y_up_to_z_up.transpose();
-    fracture::TetrahedralizeSettings t;
-    t.target_tets = 2500;
-    t.measure = false;
-    return fracture::tetrahedralize(s, t).value();
-  }();
-  return mesh;
-}
+const fracture::TetMesh<double>& small_spot() { return test::small_spot(test::SpotUp::Z); }
 
 fracture::BreakableDesc glass_body(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, int max_points = 32) {
   fracture::BreakableDesc d;

@@ -14,6 +14,7 @@
 #include "drop.hpp"
 #include "embedded_mesh.hpp"
 #include "engine_scene.hpp"
+#include "world/small_spot.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
 #include "fracture/detail/statistics.hpp"
@@ -316,19 +317,7 @@ TEST_CASE("Conformance: budgets are honoured and reported", "[conformance]") {
 
 namespace {
 
-// A 0.3 m glass spot as a tet mesh (meshed once), z up.
-const fracture::TetMesh<double>& small_spot() {
-  static const fracture::TetMesh<double> mesh = [] {
-    fracture::TriMesh<double> s = fracture::parse_obj(drop::kEmbeddedSpotObj).value();
-    const Eigen::RowVector3d lo = s.vertices.colwise().minCoeff(), hi = s.vertices.colwise().maxCoeff();
-    s.vertices = (s.vertices.rowwise() - 0.5 * (lo + hi)) * (0.3 / (hi - lo).maxCoeff());
-    fracture::TetrahedralizeSettings t;
-    t.target_tets = 2500;
-    t.measure = false;
-    return fracture::tetrahedralize(s, t).value();
-  }();
-  return mesh;
-}
+const fracture::TetMesh<double>& small_spot() { return test::small_spot(test::SpotUp::Y); }
 
 fracture::BreakableDesc glass_body(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity) {
   fracture::BreakableDesc d;

@@ -158,6 +158,15 @@ Result<TetMesh<Scalar>> tetrahedralize(const TriMesh<Scalar>& input, const Tetra
   return mesh;
 }
 
+/// About `target_tets` tets of a closed surface, without the quality report: the mesher of
+/// bodies given by their surface (FractureSystemSettings::mesher = fracture::tetrahedralize_to).
+inline Result<TetMesh<double>> tetrahedralize_to(const TriMesh<double>& surface, int target_tets) {
+  TetrahedralizeSettings t;
+  t.target_tets = target_tets;
+  t.measure = false;
+  return tetrahedralize(surface, t);
+}
+
 }  // namespace fracture
 
 #if FRACTURE_INSTANTIATE_DOUBLE  // compiled once in fracture::compiled (detail/compiled_lib.hpp)

@@ -17,8 +17,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "fracture/mesh/tet_geometry.hpp"
+#include "fracture/result.hpp"
 
 namespace fracture {
 
@@ -27,6 +29,16 @@ enum class CutPlacement {
   Midpoint,  ///< the thesis: edge midpoints, face centroids, tet centroid
   Bisector,  ///< on the bisector planes of the owners' points: planar, Voronoi-like facets
 };
+
+/// "midpoint" or "bisector".
+inline const char* to_string(CutPlacement cut) { return cut == CutPlacement::Midpoint ? "midpoint" : "bisector"; }
+
+/// Parses "midpoint" or "bisector".
+inline Result<CutPlacement> cut_placement_by_name(const std::string& name) {
+  if (name == "midpoint") return CutPlacement::Midpoint;
+  if (name == "bisector") return CutPlacement::Bisector;
+  return Error{ErrorCode::InvalidArgument, "unknown cut placement '" + name + "' (known: midpoint, bisector)"};
+}
 
 /// What kind of simplex a split point was created on; with the indices it names the point
 /// uniquely across the whole mesh, so neighbouring tets share it.

@@ -57,8 +57,7 @@ namespace fracture {
 
 /// Turns a closed surface into a tet mesh of about `target_tets` tets (for bodies registered by
 /// their surface). fracture/mesh/tetrahedralize.hpp's tetrahedralize() is the usual one (needs
-/// the fracture::openvdb component): [](const TriMesh<double>& s, int n) { TetrahedralizeSettings
-/// t; t.target_tets = n; t.measure = false; return tetrahedralize(s, t); }. Runs on a worker
+/// the fracture::openvdb component): fracture::tetrahedralize_to. Runs on a worker
 /// when prepare_on_worker is set, so it must be re-entrant.
 using Mesher = std::function<Result<TetMesh<double>>(const TriMesh<double>& surface, int target_tets)>;
 
