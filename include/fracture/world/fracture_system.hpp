@@ -117,7 +117,8 @@ struct FractureSystemSettings {
   Executor* executor = nullptr;  ///< the engine's job system (not owned, must outlive the system); overrides worker_threads
   /// Pieces enter the world this many update()s after their impact was decided (0: in the same
   /// update). The work should fit in it (at 60 Hz, 3 steps give the workers 50 ms), else update()
-  /// waits for it: a 10k-tet body into 180 pieces is 90 ms of worker time on 2 shared cores.
+  /// waits for it: the default drop's 10k-tet body into 78 pieces is 38 ms of worker time on 2
+  /// shared cores (warm_up on; bench/results/frame_budget.txt).
   int insert_delay_steps = 3;
   /// With workers: a registered body larger than any before it has its pipeline run once on the
   /// workers on a made-up hard hit (the result thrown away) as soon as it is prepared, so that the
