@@ -75,3 +75,12 @@ add_subdirectory(failures)
 if(UNIX)
   fracture_add_bench(bench_page_faults bench_page_faults.cpp)
 endif()
+
+# bench_length: mesh independence of the strength's stress, E_S and the pieces with a material length.
+if(TARGET fracture::openvdb)
+  fracture_add_bench(bench_length bench_length.cpp)
+  target_link_libraries(bench_length PRIVATE fracture::openvdb)
+  if(TARGET fracture::cholmod)
+    target_link_libraries(bench_length PRIVATE fracture::cholmod)
+  endif()
+endif()

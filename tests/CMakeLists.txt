@@ -77,6 +77,7 @@ fracture_add_test_executable(fracture_tests_fem
   fem/test_cantilever.cpp
   solve/test_solvers.cpp
   energy/test_strain_energy.cpp
+  energy/test_nonlocal_average.cpp
   fem/test_shared_preparation.cpp
 )
 target_link_libraries(fracture_tests_fem PRIVATE fracture::fracture)

@@ -113,7 +113,10 @@ DropResult run_drop(const DropConfig& c) {
     for (const auto& b : report.budgets) r.budgets.push_back(b);
     r.unbroken += static_cast<int>(report.unbroken.size());
     for (const auto& u : report.unbroken)
-      if (r.first_unbroken_reason.empty()) r.first_unbroken_reason = u.reason + " (speed change " + std::to_string(u.speed_change) + " m/s)";
+      if (r.first_unbroken_reason.empty()) {
+        r.first_unbroken_reason = u.reason + " (speed change " + std::to_string(u.speed_change) + " m/s)";
+        if (r.events == 0) r.max_principal_stress = u.max_principal_stress;
+      }
     for (const fracture::FractureEvent& e : report.events) {
       if (!family.count(e.parent)) continue;
       family.erase(e.parent);
@@ -151,6 +154,7 @@ DropResult run_drop(const DropConfig& c) {
       if (r.events++ == 0) {
         r.strain_energy = e.strain_energy;
         r.fracture_energy = e.fracture_energy;
+        r.max_principal_stress = e.max_principal_stress;
         r.impact_speed_change = e.speed_change;
         const BodyState& parent = before.at(e.parent);
         double mass = 0;

@@ -63,7 +63,9 @@ struct DropResult {
   int bodies = 0;              ///< of them, bodies in the world at the end
   double strain_energy = 0;    ///< of the first event, after the cap (J)
   double fracture_energy = 0;  ///< of the first event (J)
-  double fracture_ms = 0;      ///< all fracture events (ms)
+  double max_principal_stress =
+      0;                   ///< of the first event (or the first impact that held, before any event): what the strength was checked against (Pa)
+  double fracture_ms = 0;  ///< all fracture events (ms)
   double ms_load = 0, ms_solve = 0, ms_points = 0, ms_split = 0, ms_pieces = 0, ms_velocity = 0, ms_world = 0, ms_shapes = 0;  ///< summed per phase
   double impact_speed_change = 0;  ///< |J| / m of the first event (m/s)
   double mass_rel_error = 0;       ///< pieces' mass against the body's, first event

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--size", c.size, "Largest extent of the body (m; the mesh is scaled to it)");
   app.add_option("--material", c.material_name, "Material preset: glass, porcelain, concrete, marble, ice, pmma");
   app.add_option("--Gc", c.toughness, "Fracture toughness (J/m^2) instead of the material's");
+  double length = -1;
+  app.add_option("--length", length,
+                 "Material length l (m) instead of the material's: the smallest contact patch and the strength's averaging radius");
   app.add_option("--height", c.height, "Height of the body's lowest point above the ground (m)");
   app.add_option("--dt", c.dt, "Engine time step (s)");
   app.add_option("--seed", c.seed, "Seed of the fracture points");
@@ -96,6 +99,8 @@ int main(int argc, char** argv) {
   if (!material) return fail(material.error().message);
   c.material = material.value();
   if (c.toughness != 0 && !(c.toughness > 0 && std::isfinite(c.toughness))) return fail("--Gc must be a positive number of J/m^2");
+  if (length != -1 && !(length >= 0 && length < 10)) return fail("--length must be in [0, 10) m");
+  if (length != -1) c.material.length = length;
   if (!(c.height >= 0 && c.height < 1e4)) return fail("--height must be in [0, 1e4) m");
   if (!(c.dt > 0 && c.dt <= 0.1)) return fail("--dt must be in (0, 0.1] s");
   if (!(c.seconds > 0 && c.seconds <= 600)) return fail("--seconds must be in (0, 600]");
@@ -223,6 +228,7 @@ int main(int argc, char** argv) {
   json.add("engine", c.engine).add("mesh", c.mesh_name).add("tets", r.tets).add("material", c.material_name).add("Gc", Gc);
   json.add("height", c.height).add("dt", c.dt).add("seed", static_cast<long long>(c.seed)).add("fractured", r.fractured);
   json.add("events", r.events).add("pieces", r.pieces).add("strain_energy", r.strain_energy).add("fracture_energy", r.fracture_energy);
+  json.add("max_principal_stress", r.max_principal_stress);
   json.add("fracture_ms", r.fracture_ms).add("mass_rel_error", r.mass_rel_error).add("momentum_rel_error", r.momentum_rel_error);
   json.add("max_swap_energy_excess", r.max_swap_energy_excess).add("max_energy_ratio", r.max_energy_ratio).add("hash", r.hash);
   json.add("threads", c.threads).add("paced", c.pace).add("max_update_ms", r.max_update_ms).add("p99_step_ms", r.p99_step_ms);

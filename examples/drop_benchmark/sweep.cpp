@@ -63,19 +63,20 @@ bool write_csv(const std::string& path, const std::vector<DropRun>& runs) {
   std::fprintf(f,
                "engine,mesh,tets,material,Gc,height,dt,seed,fractured,events,pieces,strain_energy,fracture_energy,fracture_ms,"
                "mass_rel_error,momentum_rel_error,max_energy_ratio,hash,ms_load,ms_solve,ms_points,ms_split,ms_pieces,ms_velocity,"
-               "ms_world,ms_shapes,prepare_ms,step_ms,collision_parts,impact_speed_change,max_piece_speed,dissipated_energy,point,error\n");
+               "ms_world,ms_shapes,prepare_ms,step_ms,collision_parts,impact_speed_change,max_piece_speed,dissipated_energy,point,error,max_"
+               "principal_stress\n");
   for (const DropRun& run : runs) {
     const DropConfig& c = run.config;
     const DropResult& r = run.result;
     const double Gc = c.toughness > 0 ? c.toughness : c.material.toughness;
     std::fprintf(f,
                  "%s,\"%s\",%d,%s,%.6g,%.6g,%.6g,%llu,%d,%d,%d,%.6g,%.6g,%.6g,%.3e,%.3e,%.6g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%d,"
-                 "%.4g,%.4g,%.4g,%d,\"%s\"\n",
+                 "%.4g,%.4g,%.4g,%d,\"%s\",%.6g\n",
                  c.engine.c_str(), c.mesh_name.c_str(), r.tets, c.material_name.c_str(), Gc, c.height, c.dt, static_cast<unsigned long long>(c.seed),
                  r.fractured ? 1 : 0, r.events, r.pieces, r.strain_energy, r.fracture_energy, r.fracture_ms, r.mass_rel_error, r.momentum_rel_error,
                  r.max_energy_ratio, r.hash.c_str(), r.ms_load, r.ms_solve, r.ms_points, r.ms_split, r.ms_pieces, r.ms_velocity, r.ms_world,
                  r.ms_shapes, r.prepare_ms, r.step_ms, r.collision_parts, r.impact_speed_change, r.max_piece_speed, r.dissipated_energy, run.point,
-                 r.error.c_str());
+                 r.error.c_str(), r.max_principal_stress);
   }
   return std::fclose(f) == 0;
 }

@@ -23,6 +23,7 @@ struct FractureOptions {
   std::string material, cut = "midpoint", out, share = "stiffness";
   double toughness = 0;
   double strength = -1;  // < 0: the material's
+  double length = -1;    // < 0: the material's
   std::vector<double> point, impulse, velocity;
   std::uint64_t seed = 1;
   int max_points = 256;
@@ -106,6 +107,8 @@ int run_fracture(const FractureOptions& o) {
   settings.cut = cut.value();
   if (o.toughness != 0 && !(o.toughness > 0 && std::isfinite(o.toughness))) return report_bad_input("--Gc must be a positive number of J/m^2");
   if (o.strength != -1 && !(o.strength >= 0 && std::isfinite(o.strength))) return report_bad_input("--strength must be a number of Pa >= 0");
+  if (o.length != -1 && !(o.length >= 0 && std::isfinite(o.length))) return report_bad_input("--length must be a number of m >= 0");
+  if (o.length != -1) material->length = o.length;
 
   Result<TetMesh<double>> mesh = load_body_mesh(o.mesh);
   if (!mesh) return report_bad_input(mesh.error().message);
@@ -201,6 +204,7 @@ void add_fracture_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->seed, "Seed of the fracture points (default 1)");
   cmd->add_option("--cut", o->cut, "Cut placement: midpoint (default) or bisector");
   cmd->add_option("--strength", o->strength, "Tensile strength (Pa) instead of the material's; 0: energy criterion only");
+  cmd->add_option("--length", o->length, "Material length (m) instead of the material's: the strength's averaging length and smallest contact patch");
   cmd->add_option("--max-points", o->max_points, "Budget of fracture points (default 256)");
   cmd->add_option("--out", o->out, "Write each piece as OBJ (crack faces in group 'crack') and pieces.vtk here");
   auto* target = cmd->add_option("--target-tets", o->mesh.target_tets, "OBJ input: approximate number of tets (default 10000)");

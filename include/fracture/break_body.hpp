@@ -1,6 +1,7 @@
 #pragma once
 // break_body: the whole pipeline of one impact on a prepared body (SPEC §0), as one pure
-// function: contact load -> quasi-static solve -> strain energy -> energy cap -> fracture points,
+// function: contact load -> quasi-static solve -> strain energy -> energy cap -> the material
+// length's average -> fracture points,
 // split and pieces -> tau velocities -> collision shapes. FractureSystem runs it on its workers;
 // fracture_tool, the benchmarks and the tests run it directly, so they all run the same chain.
 
@@ -13,6 +14,7 @@
 
 #include "fracture/detail/timing.hpp"
 #include "fracture/energy/cap_strain_energy.hpp"
+#include "fracture/energy/nonlocal_average.hpp"
 #include "fracture/energy/strain_energy.hpp"
 #include "fracture/executor.hpp"
 #include "fracture/fem/impact_load.hpp"
@@ -57,6 +59,7 @@ struct BreakInput {
 /// Wall-clock time of each phase (ms).
 struct BreakTimings {
   double load = 0, solve = 0;                              ///< contact load; quasi-static solve and strain energy
+  double average = 0;                                      ///< the material length's average (nonlocal_average)
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
   double shapes = 0;                                       ///< collision shapes (their work summed over threads when run in parallel is not shown)
   double total = 0;
@@ -70,6 +73,7 @@ struct BrokenBody {
   FractureResult<double> result;       ///< the pieces (rest frame), their mass properties and velocities
   std::vector<PieceShape> shapes;      ///< per piece (empty unless BreakSettings::collision_shapes)
   std::vector<ContactPatch> patches;   ///< how each contact reached the mesh
+  NonlocalAverage averaged;            ///< the material length's average (averaged.applied false: none)
   double strain_energy_uncapped = 0;   ///< E_S of the solve (J)
   double kinetic_energy_removed = 0;   ///< the cap (J)
   double strain_energy = 0;            ///< E_S after the cap (J)
@@ -93,7 +97,11 @@ inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const Bre
   const auto t0 = std::chrono::steady_clock::now();
   auto tp = t0;
   BrokenBody out;
-  Result<ImpactLoad<double>> load = make_impact_load(body, input.impact, settings.load);
+  // The material length: the smallest contact patch, and the radius of the strength's average.
+  const double length = body.material.length;
+  ImpactLoadSettings load_settings = settings.load;
+  load_settings.min_patch_radius = std::max(load_settings.min_patch_radius, length);
+  Result<ImpactLoad<double>> load = make_impact_load(body, input.impact, load_settings);
   if (!load) return Error{load.error().code, "impact load: " + load.error().message};
   out.ms.load = detail::lap_ms(tp);
   Result<ImpactSolution<double>> solution = solve_impact(body, load->load, settings.solve);
@@ -108,6 +116,10 @@ inline Result<BrokenBody> break_body(const PreparedBody<double>& body, const Bre
   out.kinetic_energy_removed = std::isinf(input.kinetic_energy_removed) ? body_kinetic_energy_loss(body, input.impact) : input.kinetic_energy_removed;
   if (settings.cap_energy) apply_energy_cap(cap_strain_energy(energy->total, out.kinetic_energy_removed), energy.value());
   out.strain_energy = energy->total;
+  Result<NonlocalAverage> averaged = nonlocal_average(body.mesh, body.elements, length, energy.value());
+  if (!averaged) return averaged.error();
+  out.averaged = averaged.value();
+  out.ms.average = detail::lap_ms(tp);
 
   FractureSettings fs = settings.fracture;
   const int limit = settings.max_pieces > 0 ? settings.max_pieces : std::numeric_limits<int>::max();

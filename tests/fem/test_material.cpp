@@ -54,6 +54,17 @@ TEST_CASE("validate_material names the violated condition", "[fem][material]") {
   m = good;
   m.density = std::numeric_limits<double>::infinity();
   CHECK(validate_material(m).error().code == ErrorCode::NonFiniteValue);
+
+  m = good;
+  m.length = -1e-3;
+  s = validate_material(m, "slab");
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.error().code == ErrorCode::InvalidArgument);
+  CHECK(contains(s.error().message, "material length"));
+  m.length = std::numeric_limits<double>::infinity();
+  CHECK(validate_material(m).error().code == ErrorCode::NonFiniteValue);
+  m.length = 0;
+  CHECK(validate_material(m).ok());  // no material length: per-tet values
 }
 
 TEST_CASE("material presets are valid SI values and found by name", "[fem][material]") {
@@ -72,6 +83,14 @@ TEST_CASE("material presets are valid SI values and found by name", "[fem][mater
   // Gc = K_IC^2 / E.
   CHECK(materials::glass().toughness == Approx(0.75e6 * 0.75e6 / 69e9).epsilon(1e-12));
   CHECK(materials::ice().toughness == Approx(1e10 / 9.3e9).epsilon(1e-12));
+  // The length is the critical distance L = (K_IC / sigma_t)^2 / pi of the preset's own values
+  // (Taylor 2007): for concrete K_IC = sqrt(E G_F), i.e. Hillerborg's E G_F / f_t^2 over pi.
+  for (const char* name : material_names()) {
+    const Material m = material_by_name(name).value();
+    CHECK(m.length == Approx(m.youngs_modulus * m.toughness / (m.tensile_strength * m.tensile_strength) / 3.14159265358979).epsilon(1e-9));
+  }
+  CHECK(materials::glass().length == Approx(0.0884e-3).epsilon(1e-3));
+  CHECK(materials::concrete().length == Approx(0.179).epsilon(5e-3));
   // Toughness ordering of the thesis' sweep: concrete-like far above glass.
   CHECK(materials::concrete().toughness > 10 * materials::glass().toughness);
   CHECK(material_by_name("ceramic")->youngs_modulus == materials::porcelain().youngs_modulus);

@@ -6,6 +6,7 @@
 #include "fracture/break_body.hpp"
 #include "fracture/mesh/io_obj.hpp"
 #include "fracture/mesh/tetrahedralize.hpp"
+#include "../fem/box_mesh.hpp"
 
 using Vec3 = Eigen::Vector3d;
 
@@ -62,7 +63,9 @@ TEST_CASE("break_body gives what the stages give when chained by hand", "[fractu
   REQUIRE(broken.ok());
   REQUIRE(broken->broken);
 
-  auto load = fracture::make_impact_load(body, in.impact, s.load);
+  fracture::ImpactLoadSettings load_settings = s.load;
+  load_settings.min_patch_radius = body.material.length;
+  auto load = fracture::make_impact_load(body, in.impact, load_settings);
   REQUIRE(load.ok());
   auto solution = fracture::solve_impact(body, load->load, s.solve);
   REQUIRE(solution.ok());
@@ -74,6 +77,9 @@ TEST_CASE("break_body gives what the stages give when chained by hand", "[fractu
   fracture::apply_energy_cap(fracture::cap_strain_energy(energy->total, removed), energy.value());
   CHECK(broken->strain_energy == energy->total);
   CHECK(broken->strain_energy <= removed);
+  auto averaged = fracture::nonlocal_average(body.mesh, body.elements, body.material.length, energy.value());
+  REQUIRE(averaged.ok());
+  CHECK_FALSE(averaged->applied);  // glass's 0.09 mm is far under these tets
   auto by_hand = fracture::fracture_body(body.mesh, energy.value(), body.material, in.motion, s.fracture);
   REQUIRE(by_hand.ok());
   CHECK(broken->hash == fracture::hash_pieces(by_hand.value()));
@@ -160,4 +166,55 @@ TEST_CASE("break_body keeps a body whole under its piece budget, and says why", 
   auto bad = fracture::break_body(body, fall(body, 8.0), s, scratch);
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.error().message.find("eta") != std::string::npos);
+}
+
+// The material length (issue 19): the hit of a 5 m drop on the hoof of a 0.5 m glass spot, at
+// 5k, 10k and 20k tets (bench/bench_length measures it to 40k). The per-tet tension of the
+// strength check sharpens with the mesh near the contact; averaged over a length the meshes
+// resolve (0.06 m: twice the coarsest tets), it settles, and so does E_S.
+TEST_CASE("a material length the mesh resolves makes the strength's stress converge under refinement", "[fracture][break_body][length]") {
+  auto surface = fracture::read_obj(std::string(FRACTURE_ASSETS_DIR) + "/spot.obj");
+  REQUIRE(surface.ok());
+  fracture::TriMesh<double> spot = surface.value();
+  const Eigen::RowVector3d lo = spot.vertices.colwise().minCoeff(), hi = spot.vertices.colwise().maxCoeff();
+  spot.vertices = (spot.vertices.rowwise() - 0.5 * (lo + hi)) * (0.5 / (hi - lo).maxCoeff());
+  Eigen::Index lowest = 0;
+  spot.vertices.col(1).minCoeff(&lowest);
+  fracture::Material glass = fracture::materials::glass();
+  glass.length = 0.06;
+  const double speed = std::sqrt(2 * 9.81 * 5.0);
+  std::vector<double> averaged, per_tet, energy;
+  for (const int target : {5000, 10000, 20000}) {
+    auto mesh = fracture::tetrahedralize_to(spot, target);
+    REQUIRE(mesh.ok());
+    const auto body = fracture::prepare_body(mesh.value(), glass);
+    REQUIRE(body.ok());
+    fracture::BreakInput in;
+    fracture::Contact c;
+    c.point = spot.vertices.row(lowest).transpose();
+    c.normal = Vec3::UnitY();  // the ground's
+    c.impulse = Vec3(0, body->mass.mass * speed, 0);
+    in.impact.contacts.push_back(c);
+    in.impact.body_velocity = Vec3(0, -speed, 0);
+    in.motion.center = body->mass.center;
+    in.kinetic_energy_removed = 0.5 * body->mass.mass * speed * speed;
+    fracture::BreakSettings s;
+    s.collision_shapes = false;
+    fracture::BreakScratch scratch;
+    auto broken = fracture::break_body(body.value(), in, s, scratch);
+    REQUIRE(broken.ok());
+    REQUIRE(broken->averaged.applied);
+    CHECK(broken->averaged.mesh_length < 0.5 * glass.length);
+    for (const auto& patch : broken->patches) CHECK(patch.patch_radius >= glass.length);  // the smallest patch
+    averaged.push_back(broken->result.max_principal_stress);
+    per_tet.push_back(broken->averaged.local_max_principal_stress);
+    energy.push_back(broken->strain_energy);
+  }
+  INFO("averaged " << averaged[0] << " " << averaged[1] << " " << averaged[2] << "; per tet " << per_tet[0] << " " << per_tet[1] << " " << per_tet[2]
+                   << "; E_S " << energy[0] << " " << energy[1] << " " << energy[2]);
+  CHECK(per_tet[2] > 1.4 * per_tet[0]);  // measured: 49.7, 53.9, 80.9 MPa
+  for (int k = 1; k < 3; ++k) {
+    CHECK(averaged[k] == Approx(averaged[0]).epsilon(0.10));  // measured: 17.4, 17.4, 18.3 MPa
+    CHECK(energy[k] == Approx(energy[0]).epsilon(0.06));      // measured: 27.3, 26.6, 27.9 J
+  }
 }

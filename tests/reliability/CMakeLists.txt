@@ -66,9 +66,10 @@ if(TARGET fracture_tool)
   # Gc x area (~L^2) while the stored energy of a given speed change goes with the mass (~L^3): the
   # tiny glass cube needs 3e-7 N s (a 120 m/s speed change; at 2e-8 N s, E_S = 1e-9 J is below the
   # 8e-8 J of one crack, and it rightly stays whole). The corner contact as given (engine share):
-  # with the stiffness share the flat ground holds the whole bottom face.
+  # with the stiffness share the flat ground holds the whole bottom face. --length 0: glass's
+  # material length (0.09 mm) is the tiny cube's own size, so its contact would cover the face.
   reliability_cli_test(tool_tiny_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
-    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 3e-7 --velocity 0 0 -4 --strength 0 --contact-share engine)
+    fracture ${_bad}/tiny_cube.obj --material glass --target-tets 2000 --point 5e-5 5e-5 0 --impulse 0 0 3e-7 --velocity 0 0 -4 --strength 0 --length 0 --contact-share engine)
   reliability_cli_test(tool_huge_cube fracture_tool 0 "\"fractured\": true.*\"all_surfaces_closed\": true"
     fracture ${_bad}/huge_cube.obj --material glass --target-tets 2000 --point 5e3 5e3 0 --impulse 0 0 2e16 --velocity 0 0 -4 --strength 0 --contact-share engine)
 endif()

@@ -32,7 +32,8 @@ TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly
   // (exact in floating point). So the cube of side L gives exactly the mesh of its twin of side
   // L2 = 2^k L (k chosen to bring it near 1 m, where nothing is rescaled), scaled back. The same
   // drop (4 m/s onto a corner, energy criterion, Gc scaled with L so that crack energy and strain
-  // energy scale alike) then gives the same energy density and the same pieces at both sizes,
+  // energy scale alike, and the material length with L, as the tets) then gives the same energy
+  // density and the same pieces at both sizes,
   // and the pieces are closed and conserve volume and momentum.
   struct Outcome {
     fracture::TetMesh<double> mesh;
@@ -52,7 +53,9 @@ TEST_CASE("A 0.1 mm and a 10 km glass cube are meshed, solved and broken exactly
     CHECK(report.cell_size < 0.5 * L);
     REQUIRE(mesh->nodes.allFinite());
     o.mesh = mesh.value();
-    auto body = fracture::prepare_body(mesh.value(), fracture::materials::glass());
+    fracture::Material glass = fracture::materials::glass();
+    glass.length *= L;  // a physical length would not scale: the 0.1 mm cube is glass's own 0.09 mm
+    auto body = fracture::prepare_body(mesh.value(), glass);
     REQUIRE(body.ok());
     const double speed = 4;
     fracture::BreakInput input;

@@ -48,6 +48,8 @@ inline Status check_impact_input(const ImpactInput& input, const ImpactLoadSetti
     return Status(ErrorCode::InvalidArgument, "impact: patch_radius must be finite and >= 0 (m; 0 = Hertz)");
   if (!(settings.min_patch_edges >= 0) || !std::isfinite(settings.min_patch_edges))
     return Status(ErrorCode::InvalidArgument, "impact: min_patch_edges must be finite and >= 0");
+  if (!(settings.min_patch_radius >= 0) || !std::isfinite(settings.min_patch_radius))
+    return Status(ErrorCode::InvalidArgument, "impact: min_patch_radius must be finite and >= 0 (m)");
   if (settings.max_regions < 1) return Status(ErrorCode::InvalidArgument, "impact: max_regions must be >= 1");
   if (settings.boundary == BoundaryCondition::LocalRadius && !(settings.local_radius > 0 && std::isfinite(settings.local_radius)))
     return Status(ErrorCode::InvalidArgument, "impact: LocalRadius needs a finite local_radius > 0 (m)");
@@ -71,7 +73,7 @@ Result<PatchWeights> contact_patch_weights(const PreparedBody<Scalar>& body, con
   }
   const double hertz = hertz_contact_radius(normal_force, patch.effective_radius, patch.effective_modulus);
   // A region of several touching points is covered whole (its extent, plus a tenth).
-  return hertz_patch_weights(body, at, std::max(input.patch_radius > 0 ? input.patch_radius : hertz, 1.1 * extent),
+  return hertz_patch_weights(body, at, std::max({input.patch_radius > 0 ? input.patch_radius : hertz, 1.1 * extent, settings.min_patch_radius}),
                              settings.min_patch_edges * at.edge, patch);
 }
 
@@ -180,7 +182,8 @@ Status add_stiffness_contacts(const PreparedBody<Scalar>& body, const ImpactInpu
   Result<std::vector<SurfacePoint>> points = touching_points(body, input, h, touched, n, J);
   if (!points) return points.error();
   std::vector<double> radii;
-  for (const SurfacePoint& t : points.value()) radii.push_back(std::max({settings.min_patch_edges * t.edge, t.edge, input.patch_radius}));
+  for (const SurfacePoint& t : points.value())
+    radii.push_back(std::max({settings.min_patch_edges * t.edge, t.edge, input.patch_radius}));  // min_patch_radius: not here, it would merge regions
   Result<std::vector<ContactRegion>> regions = contact_regions(body, points.value(), radii, settings.max_regions);
   if (!regions) return regions.error();
 
@@ -315,7 +318,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> net_force_and_moment(const PreparedB
 ///    speed that a perfectly inelastic impact with this impulse would have stopped.
 /// HertzPatch spreads F_k over the surface nodes i on p_k's side (node normal · face normal > 0)
 /// within the patch radius a (the Hertz radius (3 |F_n| R*/(4 E*))^(1/3), Johnson ch. 4, or
-/// input.patch_radius), raised to at least min_patch_edges × h and until three nodes lie strictly
+/// input.patch_radius), raised to at least min_patch_radius and min_patch_edges × h and until three nodes lie strictly
 /// inside (a = 1.25 × the third-nearest node distance): weights w_i = A_i sqrt(1 - r_i^2/a^2),
 /// A_i the nodal surface area. Force and moment are then kept exactly: f_i = w_i F/W +
 /// w_i (lambda + mu × r_i), r_i = X_i - p_k, with (lambda, mu) the smallest weighted correction that

@@ -83,6 +83,9 @@ struct ImpactLoadSettings {
   /// The patch radius is at least this many times the longest edge of the contact triangle, and
   /// always reaches at least three surface nodes.
   double min_patch_edges = 1.0;
+  /// (m) and never smaller than this: break_body puts the material length (Material::length)
+  /// here, so a contact is not sharper than the material resolves.
+  double min_patch_radius = 0;
 };
 
 /// Forces and supports of one quasi-static solve.

@@ -55,10 +55,11 @@ struct FractureEvent {
   double strain_energy_uncapped = 0;                       ///< E_S of the quasi-static solve (J)
   double kinetic_energy_removed = 0;                       ///< this body's share of the kinetic energy the collision removed (J)
   double strain_energy = 0;                                ///< E_S after the energy cap (J)
-  double fracture_energy = 0;                              ///< E_F = Gc A_F (J)
-  double kinetic_energy_gain = 0;                          ///< the pieces' kinetic energy over the parent's rigid motion (J), <= E_S - E_F
-  double dissipated_energy = 0;                            ///< E_S - E_F the pieces did not receive (J; FractureSettings::speeds)
-  int points = 0;                                          ///< fracture points
+  double max_principal_stress = 0;  ///< what the strength was checked against: the largest principal stress, averaged over the material length (Pa)
+  double fracture_energy = 0;       ///< E_F = Gc A_F (J)
+  double kinetic_energy_gain = 0;   ///< the pieces' kinetic energy over the parent's rigid motion (J), <= E_S - E_F
+  double dissipated_energy = 0;     ///< E_S - E_F the pieces did not receive (J; FractureSettings::speeds)
+  int points = 0;                   ///< fracture points
   bool points_budget_reached = false;
   std::uint64_t hash = 0;   ///< hash_pieces of the result: same inputs, same seed, same hash
   std::uint64_t seed = 0;   ///< the seed the event used
@@ -77,6 +78,7 @@ struct UnbrokenImpact {
   double strain_energy = 0;            ///< after the cap (J)
   HoldReason hold = HoldReason::None;  ///< why it held
   std::string reason;                  ///< the same, with its numbers
+  double max_principal_stress = 0;     ///< what the strength was checked against (Pa; 0 when no solve ran)
 };
 
 /// The budgets of FractureSystemSettings that can stop or defer work.

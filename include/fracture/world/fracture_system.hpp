@@ -1052,7 +1052,8 @@ FRACTURE_INLINE void FractureSystem::settle(InFlight& f) {
       b.lazy_mesh.reset();
       b.ahead.reset();
     }
-    report_.unbroken.push_back({f.body, f.event.speed_change, broken->strain_energy, broken->hold, broken->reason});
+    report_.unbroken.push_back(
+        {f.body, f.event.speed_change, broken->strain_energy, broken->hold, broken->reason, broken->result.max_principal_stress});
     return;
   }
   b.breaking = true;  // until its swap
@@ -1078,6 +1079,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   FractureEvent& event = f.event;
   event.strain_energy_uncapped = broken.strain_energy_uncapped;
   event.strain_energy = broken.strain_energy;
+  event.max_principal_stress = r.max_principal_stress;
   event.contact_time = broken.contact_time;
   event.fracture_energy = r.fracture_energy;
   event.kinetic_energy_gain = r.kinetic_energy_gain;
