@@ -8,6 +8,7 @@
 #   plot_speeds.py    the default drop's piece speeds, one tau against local energy (piece_speeds.csv)
 #   plot_onset.py     pieces against height and Gc at the default settings, per crack-energy rule (onset_*.csv)
 #   plot_engines.py   Bullet against ODE per drop, per contact-share rule (engines_height_*.csv)
+#   plot_length.py    the strength's tension and the pieces against tets, with and without a material length (length.csv)
 #
 #   bash bench/plot_all.sh                      # charts only, from the CSVs already in bench/results
 #   bash bench/plot_all.sh --rerun              # re-run the benchmarks first (Release build in ./build)
@@ -25,6 +26,7 @@
 #   bash bench/onset.sh                                              (the onset of fracture at the defaults, ~10 min)
 #   bash bench/engines.sh                                            (engine and time-step independence, ~2 min)
 #   bash bench/resolution.sh                                         (mesh independence, ~3 min)
+#   bash bench/length.sh                                             (the material length against resolution, ~2 min)
 #   drop_benchmark --sweep height 1-10 m (Gc 300 J/m^2), --sweep toughness 8-2000 J/m^2 at 5, 8, 12 m,
 #     3 seeds each, both engines, first fracture only (73 s on 2 shared cores, 2026-12-18)
 # The charts need matplotlib for /usr/bin/python3 (Debian: python3-matplotlib).
@@ -105,6 +107,8 @@ if [[ $rerun == 1 ]]; then
     bash "$here/engines.sh" "$build"
     echo "== mesh independence"
     bash "$here/resolution.sh" "$build"
+    echo "== the material length against resolution"
+    bash "$here/length.sh" "$build"
   fi
 fi
 
@@ -120,6 +124,7 @@ if [[ -f "$results/rain_steps.csv" ]]; then run "$here/plot_rain.py" "$results" 
 if [[ -f "$results/piece_speeds.csv" ]]; then run "$here/plot_speeds.py" "$results" "$charts"; fi
 if compgen -G "$results/onset_*.csv" >/dev/null; then run "$here/plot_onset.py" "$results" "$charts"; fi
 if compgen -G "$results/engines_height_*.csv" >/dev/null; then run "$here/plot_engines.py" "$results" "$charts"; fi
+if [[ -f "$results/length.csv" ]]; then run "$here/plot_length.py" "$results" "$charts"; fi
 if [[ -f "$here/plot_failures.py" ]]; then
   if compgen -G "$results/failure_*.csv" >/dev/null; then
     run "$here/plot_failures.py" --results "$results" --charts "$charts"

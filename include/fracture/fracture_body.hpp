@@ -235,18 +235,13 @@ struct FractureScratch {
   PieceScratch<Scalar> pieces;
 };
 
-/// Fractures a body whose strain-energy field is `energy` (from strain_energy()).
-/// @param mesh      the body's rest mesh (m), topology up to date
-/// @param material  density (kg/m^3) and toughness Gc (J/m^2) (settings.toughness overrides Gc)
-/// @param motion    the body's rigid motion at the impact (its centre of mass and velocities)
-/// @param scratch   temporaries reused between calls (an engine keeps one per thread)
-/// Errors: InvalidArgument for settings out of range or arrays that do not match the mesh,
-/// NonFiniteValue for NaN energies.
+namespace detail {
+
+// The settings and the field fracture_body is given, checked; Gc (J/m^2) on success.
 template <class Scalar>
-Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const Material& material,
-                                             const RigidMotion<Scalar>& motion, const FractureSettings& settings, FractureScratch<Scalar>& scratch) {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  const int T = mesh.num_tets(), N = mesh.num_nodes();
+Result<double> check_fracture_inputs(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const Material& material,
+                                     const FractureSettings& settings) {
+  const int T = mesh.num_tets();
   if (!(settings.toughness >= 0) || !std::isfinite(settings.toughness))  // 0 means the material's; a negative or NaN override is a mistake
     return Error{ErrorCode::InvalidArgument, "fracture: settings.toughness Gc = " + std::to_string(settings.toughness) +
                                                  " must be finite and > 0 (J/m^2), or 0 for the material's"};
@@ -260,7 +255,234 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     return Error{ErrorCode::InvalidArgument, "fracture: the strain-energy field does not match the mesh (or topology is missing)"};
   if (!std::isfinite(energy.total) || !energy.energy.allFinite())
     return Error{ErrorCode::NonFiniteValue, "fracture: the strain energy contains NaN or Inf"};
+  return Gc;
+}
 
+// SPEC §4, which energy pays for cracks and where points fall: all of E_S, or only what is stored
+// above the strength's energy density psi_t (CrackEnergy::AboveStrength; psi_t > 0). Sets the
+// result's crack_energy_source and available_energy; returns each tet's sampling weight.
+template <class Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> crack_energy_field(const StrainEnergy<Scalar>& energy,
+                                                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& volume, const FractureSettings& settings,
+                                                            double psi_strength, FractureResult<Scalar>& r) {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weight = settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density;
+  r.crack_energy_source = energy.total;
+  if (psi_strength > 0) {
+    r.crack_energy_source = 0;
+    for (int t = 0; t < weight.size(); ++t) {
+      const double excess = std::max(0.0, static_cast<double>(energy.energy_density(t)) - psi_strength);
+      r.crack_energy_source += excess * static_cast<double>(volume(t));
+      weight(t) = static_cast<Scalar>(settings.sampling == SamplingWeight::StrainEnergy ? excess * static_cast<double>(volume(t)) : excess);
+    }
+  }
+  r.available_energy = settings.eta * r.crack_energy_source;
+  return weight;
+}
+
+// The tets around each node, as compressed rows: around[first[n] .. first[n + 1]).
+template <class Scalar>
+void tets_around_nodes(const TetMesh<Scalar>& mesh, std::vector<int>& first, std::vector<int>& around, std::vector<int>& fill) {
+  const int T = mesh.num_tets(), N = mesh.num_nodes();
+  first.assign(static_cast<size_t>(N) + 1, 0);
+  around.resize(static_cast<size_t>(T) * 4);
+  for (int t = 0; t < T; ++t)
+    for (int k = 0; k < 4; ++k) ++first[static_cast<size_t>(mesh.tets(t, k)) + 1];
+  for (int n = 0; n < N; ++n) first[static_cast<size_t>(n) + 1] += first[static_cast<size_t>(n)];
+  fill.assign(first.begin(), first.end() - 1);
+  for (int t = 0; t < T; ++t)
+    for (int k = 0; k < 4; ++k) around[static_cast<size_t>(fill[static_cast<size_t>(mesh.tets(t, k))]++)] = t;
+}
+
+// SPEC §5, the crack area A_F of the partition, kept up to date point by point: a new point
+// re-cuts only the tets around the nodes it took, and the last point can be undone.
+template <class Scalar>
+class CrackTracker {
+ public:
+  CrackTracker(const TetMesh<Scalar>& mesh, const SplitSettings& split, FractureScratch<Scalar>& scratch)
+      : mesh_(mesh), split_(split), pattern_decides_(split.placement == CutPlacement::Midpoint), s_(scratch) {
+    const size_t T = static_cast<size_t>(mesh.num_tets());
+    tets_around_nodes(mesh, s_.first, s_.around, s_.fill);
+    s_.crack.assign(T, 0);
+    s_.stamp.assign(T, -1);
+    // Each tet's owner_pattern(). With Midpoint cuts the crack depends only on the pattern (which
+    // nodes share an owner, not which owner), so a tet whose pattern did not change keeps its area.
+    s_.pattern.assign(T, kUniformPattern);
+    // With Midpoint cuts a tet often comes back to a pattern it had (a region is taken over node
+    // by node): the areas computed so far, by (tet, pattern), are looked up instead of splitting
+    // the tet again (the same number). A few per tet, next to each other: one cache line a lookup.
+    s_.pattern_areas.assign(pattern_decides_ ? T : 0, PatternAreas<Scalar>{});
+  }
+
+  double area() const { return area_; }
+
+  // Point k moved the nodes in `changes` to new owners: re-cut the tets around them.
+  template <class Partition, class Changes>
+  void update(int k, const Changes& changes, const Partition& partition) {
+    s_.crack_before.clear();
+    if (k == 0) return;  // the first point takes every node: no tet is cut
+    for (const auto& c : changes)
+      for (int i = s_.first[static_cast<size_t>(c.node)]; i < s_.first[static_cast<size_t>(c.node) + 1]; ++i) {
+        const int u = s_.around[static_cast<size_t>(i)];
+        if (s_.stamp[static_cast<size_t>(u)] == k) continue;
+        s_.stamp[static_cast<size_t>(u)] = k;
+        recut(u, partition);
+      }
+  }
+
+  // Back to the areas before the last update().
+  void undo() {
+    for (const auto& b : s_.crack_before) {
+      area_ += static_cast<double>(b.area - s_.crack[static_cast<size_t>(b.tet)]);
+      s_.crack[static_cast<size_t>(b.tet)] = b.area;
+      s_.pattern[static_cast<size_t>(b.tet)] = b.pattern;
+    }
+  }
+
+ private:
+  template <class Partition>
+  void recut(int u, const Partition& partition) {
+    std::array<int, 4> ids{}, o{};
+    for (int q = 0; q < 4; ++q) {
+      ids[static_cast<size_t>(q)] = mesh_.tets(u, q);
+      o[static_cast<size_t>(q)] = partition.owner(ids[static_cast<size_t>(q)]);
+    }
+    const int code = owner_pattern(o);
+    unsigned char& old_code = s_.pattern[static_cast<size_t>(u)];
+    if (code == old_code && (code == kUniformPattern || pattern_decides_)) return;
+    s_.crack_before.push_back({u, s_.crack[static_cast<size_t>(u)], old_code});
+    old_code = static_cast<unsigned char>(code);
+    Scalar a_new = 0;
+    if (code != kUniformPattern)
+      a_new = pattern_decides_ ? remembered_area(u, code, ids, o, partition) : tet_crack_area(mesh_, ids, o, partition, split_);
+    area_ += static_cast<double>(a_new - s_.crack[static_cast<size_t>(u)]);
+    s_.crack[static_cast<size_t>(u)] = a_new;
+  }
+
+  template <class Partition>
+  Scalar remembered_area(int u, int code, const std::array<int, 4>& ids, const std::array<int, 4>& o, const Partition& partition) {
+    auto& known = s_.pattern_areas[static_cast<size_t>(u)];
+    int j = 0;
+    while (j < known.kRemembered && known.code[j] != code) ++j;
+    if (j == known.kRemembered) {
+      j = known.next;
+      known.next = static_cast<unsigned char>((j + 1) % known.kRemembered);
+      known.code[j] = static_cast<unsigned char>(code);
+      known.area[j] = tet_crack_area(mesh_, ids, o, partition, split_);
+    }
+    return known.area[j];
+  }
+
+  const TetMesh<Scalar>& mesh_;
+  const SplitSettings& split_;
+  const bool pattern_decides_;
+  FractureScratch<Scalar>& s_;
+  double area_ = 0;
+};
+
+// SPEC §4, the fracture points: drawn one at a time from `cdf` (a tet holding four is drawn
+// again), each added to the partition and the cracks, until one would cost Gc A_F over the
+// available energy (undone) or the budget is spent. Adds to r's point and split times.
+template <class Scalar>
+void place_fracture_points(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const EnergyCdf& cdf, double mean_density, double Gc,
+                           const FractureSettings& settings, NodePartition<Scalar>& partition, CrackTracker<Scalar>& cracks,
+                           FractureScratch<Scalar>& scratch, FractureResult<Scalar>& r) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  auto& points_in_tet = scratch.points_in_tet;
+  auto& changes = scratch.changes;
+  points_in_tet.assign(static_cast<size_t>(mesh.num_tets()), 0);
+  Rng rng(settings.seed);
+  for (int k = 0; k < settings.max_points; ++k) {
+    auto tp = std::chrono::steady_clock::now();
+    int t = -1;
+    for (int attempt = 0; attempt < 64 && t < 0; ++attempt) {
+      const int candidate = cdf.draw(rng);
+      if (points_in_tet[static_cast<size_t>(candidate)] < 4) t = candidate;
+    }
+    if (t < 0) break;
+    const Vec3 p = uniform_point_in_tet<Scalar>(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
+                                                mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose(), rng);
+    Scalar scale = 1;
+    if (settings.distance == PartitionDistance::EnergyWeighted)
+      scale = static_cast<Scalar>(std::clamp(std::cbrt(static_cast<double>(energy.energy_density(t)) / mean_density), 0.25, 4.0));
+    r.ms_points += lap_ms(tp);
+
+    changes.clear();
+    partition.add_point(p, scale, changes);
+    ++points_in_tet[static_cast<size_t>(t)];
+    cracks.update(k, changes, partition);
+    r.ms_split += lap_ms(tp);
+
+    const bool too_costly = Gc * cracks.area() > r.available_energy;
+    if (k >= 1 && too_costly && !(k == 1 && settings.always_break)) {
+      partition.remove_last_point(changes);
+      cracks.undo();
+      --points_in_tet[static_cast<size_t>(t)];
+      r.ms_split += lap_ms(tp);
+      break;
+    }
+    if (k + 1 == settings.max_points) r.points_budget_reached = true;
+  }
+}
+
+// SPEC §6, the pieces of the partition with their mass properties and principal frames.
+template <class Scalar>
+void make_pieces(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const NodePartition<Scalar>& partition, const SplitSettings& split,
+                 double density, double min_volume, double Gc, PieceScratch<Scalar>& scratch, FractureResult<Scalar>& r) {
+  PieceSettings piece_settings;
+  piece_settings.split = split;
+  piece_settings.density = density;
+  piece_settings.min_volume = min_volume;
+  PieceSet<Scalar> set = build_pieces(
+      mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch, &energy.energy_density);
+  r.split_tets = set.split_tets;
+  r.merged_pieces = set.merged;
+  r.crack_area = static_cast<double>(set.crack_area);
+  r.fracture_energy = Gc * r.crack_area;
+  r.pieces = std::move(set.pieces);
+  r.mass.reserve(r.pieces.size());
+  for (const auto& piece : r.pieces) {
+    r.mass.push_back(piece.mass);  // accumulated while the piece was assembled
+    r.principal.push_back(principal_frame<Scalar>(r.mass.back().inertia));
+  }
+}
+
+// SPEC §7, the pieces' velocities: the tau solve, then each piece's share of the energy.
+template <class Scalar>
+void piece_velocities(const StrainEnergy<Scalar>& energy, const Material& material, double Gc, const RigidMotion<Scalar>& motion, PieceSpeeds speeds,
+                      FractureResult<Scalar>& r) {
+  std::vector<const TriMesh<Scalar>*> surfaces;
+  std::vector<const std::vector<int>*> parents;
+  for (const auto& piece : r.pieces) {
+    surfaces.push_back(&piece.surface);
+    parents.push_back(&piece.surface_parent_tet);
+  }
+  const TauVelocities<Scalar> tau = tau_velocities(surfaces, parents, energy.stress, r.mass, motion, r.strain_energy - r.fracture_energy);
+  r.tau = tau.tau;
+  r.tau_a = tau.a;
+  r.tau_b = tau.b;
+  r.linear_velocity = tau.linear_velocity;
+  r.angular_velocity = tau.angular_velocity;
+  limit_piece_speeds(r, energy, material, Gc, motion, speeds);
+}
+
+}  // namespace detail
+
+/// Fractures a body whose strain-energy field is `energy` (from strain_energy()): the stress
+/// criterion, the energy that pays for cracks, the fracture points and their cracks, the pieces
+/// and their velocities (SPEC §4-§7).
+/// @param mesh      the body's rest mesh (m), topology up to date
+/// @param material  density (kg/m^3) and toughness Gc (J/m^2) (settings.toughness overrides Gc)
+/// @param motion    the body's rigid motion at the impact (its centre of mass and velocities)
+/// @param scratch   temporaries reused between calls (an engine keeps one per thread)
+/// Errors: InvalidArgument for settings out of range or arrays that do not match the mesh,
+/// NonFiniteValue for NaN energies.
+template <class Scalar>
+Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const StrainEnergy<Scalar>& energy, const Material& material,
+                                             const RigidMotion<Scalar>& motion, const FractureSettings& settings, FractureScratch<Scalar>& scratch) {
+  const Result<double> checked = detail::check_fracture_inputs(mesh, energy, material, settings);
+  if (!checked) return checked.error();
+  const double Gc = checked.value();
+  const int T = mesh.num_tets();
   FractureResult<Scalar> r;
   r.strain_energy = energy.total;
   r.available_energy = settings.eta * energy.total;
@@ -274,155 +496,29 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     return r;
   }
 
-  // Sampling distribution and, for the weighted distance, each tet's scale.
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> volume(T);
   for (int t = 0; t < T; ++t)
     volume(t) = tet_signed_volume<Scalar>(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
                                           mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose());
-  // The energy that pays for cracks (and where points fall): all of E_S, or only what is stored
-  // above the strength's energy density (CrackEnergy::AboveStrength).
   const double psi_strength = settings.crack_energy == CrackEnergy::AboveStrength && strength > 0 && !settings.always_break
                                   ? strength * strength / (2 * material.youngs_modulus)
                                   : 0.0;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> weight = settings.sampling == SamplingWeight::StrainEnergy ? energy.energy : energy.energy_density;
-  r.crack_energy_source = energy.total;
-  if (psi_strength > 0) {
-    r.crack_energy_source = 0;
-    for (int t = 0; t < T; ++t) {
-      const double excess = std::max(0.0, static_cast<double>(energy.energy_density(t)) - psi_strength);
-      r.crack_energy_source += excess * static_cast<double>(volume(t));
-      weight(t) = static_cast<Scalar>(settings.sampling == SamplingWeight::StrainEnergy ? excess * static_cast<double>(volume(t)) : excess);
-    }
-    r.available_energy = settings.eta * r.crack_energy_source;
-  }
-  const EnergyCdf cdf(weight);
+  const EnergyCdf cdf(detail::crack_energy_field(energy, volume, settings, psi_strength, r));
   if (!(cdf.total() > 0) || !(energy.total > 0)) {
     r.hold = HoldReason::NoEnergy;
     r.reason =
         psi_strength > 0 ? "no strain energy above the strength's energy density (" + std::to_string(psi_strength) + " J/m^3)" : "no strain energy";
     return r;
   }
-  const double mean_density = energy.total / static_cast<double>(volume.sum());
-
-  // Tets around each node (CSR), to find the tets a new point re-splits.
-  auto &first = scratch.first, &around = scratch.around;
-  first.assign(static_cast<size_t>(N) + 1, 0);
-  around.resize(static_cast<size_t>(T) * 4);
-  for (int t = 0; t < T; ++t)
-    for (int k = 0; k < 4; ++k) ++first[static_cast<size_t>(mesh.tets(t, k)) + 1];
-  for (int n = 0; n < N; ++n) first[static_cast<size_t>(n) + 1] += first[static_cast<size_t>(n)];
-  {
-    auto& fill = scratch.fill;
-    fill.assign(first.begin(), first.end() - 1);
-    for (int t = 0; t < T; ++t)
-      for (int k = 0; k < 4; ++k) around[static_cast<size_t>(fill[static_cast<size_t>(mesh.tets(t, k))]++)] = t;
-  }
 
   NodePartition<Scalar> partition(mesh.nodes);
   SplitSettings split;
   split.placement = settings.cut;
   split.clamp = settings.cut_clamp;
-  auto& crack = scratch.crack;
-  auto &points_in_tet = scratch.points_in_tet, &stamp = scratch.stamp;
-  auto& changes = scratch.changes;
-  crack.assign(static_cast<size_t>(T), 0);
-  points_in_tet.assign(static_cast<size_t>(T), 0);
-  stamp.assign(static_cast<size_t>(T), -1);
-  // Each tet's owner_pattern(). With Midpoint cuts the crack depends only on the pattern (which
-  // nodes share an owner, not which owner), so a tet whose pattern did not change keeps its area.
-  auto& pattern = scratch.pattern;
-  pattern.assign(static_cast<size_t>(T), detail::kUniformPattern);
-  const bool pattern_decides = settings.cut == CutPlacement::Midpoint;
-  auto& crack_before = scratch.crack_before;  // for undoing the last point
-  // With Midpoint cuts a tet's crack area is a function of its pattern alone, and a tet often
-  // comes back to a pattern it had (a region is taken over node by node): the areas computed so
-  // far, by (tet, pattern), are looked up instead of splitting the tet again (the same number).
-  // A few (pattern, area) pairs per tet, next to each other: one cache line per lookup, and
-  // a table small enough to stay mostly in cache.
-  auto& pattern_areas = scratch.pattern_areas;
-  pattern_areas.assign(pattern_decides ? static_cast<size_t>(T) : 0, detail::PatternAreas<Scalar>{});
-  Rng rng(settings.seed);
-  double area = 0;
-  int drawn_tet = -1;
-
-  for (int k = 0; k < settings.max_points; ++k) {
-    auto tp = std::chrono::steady_clock::now();
-    // A tet that already holds 4 points is drawn again (a bounded number of times).
-    int t = -1;
-    for (int attempt = 0; attempt < 64 && t < 0; ++attempt) {
-      const int candidate = cdf.draw(rng);
-      if (points_in_tet[static_cast<size_t>(candidate)] < 4) t = candidate;
-    }
-    if (t < 0) break;
-    drawn_tet = t;
-    const Vec3 p = uniform_point_in_tet<Scalar>(mesh.nodes.row(mesh.tets(t, 0)).transpose(), mesh.nodes.row(mesh.tets(t, 1)).transpose(),
-                                                mesh.nodes.row(mesh.tets(t, 2)).transpose(), mesh.nodes.row(mesh.tets(t, 3)).transpose(), rng);
-    Scalar scale = 1;
-    if (settings.distance == PartitionDistance::EnergyWeighted)
-      scale = static_cast<Scalar>(std::clamp(std::cbrt(static_cast<double>(energy.energy_density(t)) / mean_density), 0.25, 4.0));
-    r.ms_points += detail::lap_ms(tp);
-
-    changes.clear();
-    partition.add_point(p, scale, changes);
-    ++points_in_tet[static_cast<size_t>(t)];
-    crack_before.clear();
-    // The first point takes every node: no tet is cut, nothing to re-split.
-    if (k > 0) {
-      for (const auto& c : changes)
-        for (int i = first[static_cast<size_t>(c.node)]; i < first[static_cast<size_t>(c.node) + 1]; ++i) {
-          const int u = around[static_cast<size_t>(i)];
-          if (stamp[static_cast<size_t>(u)] == k) continue;
-          stamp[static_cast<size_t>(u)] = k;
-          std::array<int, 4> ids{}, o{};
-          for (int q = 0; q < 4; ++q) {
-            ids[static_cast<size_t>(q)] = mesh.tets(u, q);
-            o[static_cast<size_t>(q)] = partition.owner(ids[static_cast<size_t>(q)]);
-          }
-          const int code = detail::owner_pattern(o);
-          unsigned char& old_code = pattern[static_cast<size_t>(u)];
-          if (code == old_code && (code == detail::kUniformPattern || pattern_decides)) continue;
-          crack_before.push_back({u, crack[static_cast<size_t>(u)], old_code});
-          old_code = static_cast<unsigned char>(code);
-          Scalar a_new = 0;
-          if (code != detail::kUniformPattern) {
-            if (pattern_decides) {
-              auto& known = pattern_areas[static_cast<size_t>(u)];
-              int j = 0;
-              while (j < known.kRemembered && known.code[j] != code) ++j;
-              if (j == known.kRemembered) {
-                j = known.next;
-                known.next = static_cast<unsigned char>((j + 1) % known.kRemembered);
-                known.code[j] = static_cast<unsigned char>(code);
-                known.area[j] = detail::tet_crack_area(mesh, ids, o, partition, split);
-              }
-              a_new = known.area[j];
-            } else {
-              a_new = detail::tet_crack_area(mesh, ids, o, partition, split);
-            }
-          }
-          area += static_cast<double>(a_new - crack[static_cast<size_t>(u)]);
-          crack[static_cast<size_t>(u)] = a_new;
-        }
-    }
-    r.ms_split += detail::lap_ms(tp);
-
-    const bool too_costly = Gc * area > r.available_energy;
-    if (k >= 1 && too_costly && !(k == 1 && settings.always_break)) {
-      // Undo this point: the partition, the crack areas and the point count of its tet.
-      partition.remove_last_point(changes);
-      for (const auto& b : crack_before) {
-        area += static_cast<double>(b.area - crack[static_cast<size_t>(b.tet)]);
-        crack[static_cast<size_t>(b.tet)] = b.area;
-        pattern[static_cast<size_t>(b.tet)] = b.pattern;
-      }
-      --points_in_tet[static_cast<size_t>(drawn_tet)];
-      r.ms_split += detail::lap_ms(tp);
-      break;
-    }
-    if (k + 1 == settings.max_points) r.points_budget_reached = true;
-  }
+  detail::CrackTracker<Scalar> cracks(mesh, split, scratch);
+  detail::place_fracture_points(mesh, energy, cdf, energy.total / static_cast<double>(volume.sum()), Gc, settings, partition, cracks, scratch, r);
   r.points = partition.num_points();
-  r.incremental_crack_area = area;
+  r.incremental_crack_area = cracks.area();
   if (r.points < 2) {
     r.hold = HoldReason::CracksTooCostly;
     r.reason = std::string("two pieces would need more than eta * ") + (psi_strength > 0 ? "(E_S above the strength)" : "E_S") + " = " +
@@ -430,25 +526,10 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     return r;
   }
 
-  // Pieces.
   auto tq = std::chrono::steady_clock::now();
-  PieceSettings piece_settings;
-  piece_settings.split = split;
-  piece_settings.density = material.density;
-  piece_settings.min_volume =
+  const double min_volume =
       settings.min_piece_volume > 0 ? settings.min_piece_volume : settings.min_piece_volume_fraction * static_cast<double>(volume.sum());
-  PieceSet<Scalar> set = build_pieces(
-      mesh, partition.owners(), [&](int o) { return partition.point(o); }, piece_settings, scratch.pieces, &energy.energy_density);
-  r.split_tets = set.split_tets;
-  r.merged_pieces = set.merged;
-  r.crack_area = static_cast<double>(set.crack_area);
-  r.fracture_energy = Gc * r.crack_area;
-  r.pieces = std::move(set.pieces);
-  r.mass.reserve(r.pieces.size());
-  for (const auto& piece : r.pieces) {
-    r.mass.push_back(piece.mass);  // accumulated while the piece was assembled
-    r.principal.push_back(principal_frame<Scalar>(r.mass.back().inertia));
-  }
+  detail::make_pieces(mesh, energy, partition, split, material.density, min_volume, Gc, scratch.pieces, r);
   r.ms_pieces = detail::lap_ms(tq);  // with the mass properties
   if (r.pieces.size() < 2) {
     r.hold = HoldReason::SinglePiece;
@@ -456,21 +537,7 @@ Result<FractureResult<Scalar>> fracture_body(const TetMesh<Scalar>& mesh, const 
     r.fractured = false;
     return r;
   }
-
-  // Velocities.
-  std::vector<const TriMesh<Scalar>*> surfaces;
-  std::vector<const std::vector<int>*> parents;
-  for (const auto& piece : r.pieces) {
-    surfaces.push_back(&piece.surface);
-    parents.push_back(&piece.surface_parent_tet);
-  }
-  const TauVelocities<Scalar> tau = tau_velocities(surfaces, parents, energy.stress, r.mass, motion, r.strain_energy - r.fracture_energy);
-  r.tau = tau.tau;
-  r.tau_a = tau.a;
-  r.tau_b = tau.b;
-  r.linear_velocity = tau.linear_velocity;
-  r.angular_velocity = tau.angular_velocity;
-  detail::limit_piece_speeds(r, energy, material, Gc, motion, settings.speeds);
+  detail::piece_velocities(energy, material, Gc, motion, settings.speeds, r);
   r.ms_velocity = detail::lap_ms(tq);
   r.fractured = true;
   return r;
