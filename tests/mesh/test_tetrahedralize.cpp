@@ -51,6 +51,20 @@ TEST_CASE("spot and fandisk at about 10k tets meet the quality targets", "[mesh]
   CHECK(fracture::face_connected_components(mesh.value()) == 1);
 }
 
+TEST_CASE("spot and fandisk stay one body at every resolution from 1k to 50k tets", "[mesh][tetrahedralize][reliability]") {
+  // A closed, connected surface must give a body that can break (prepare_body refuses a mesh of
+  // several face-connected components): thin necks (spot's legs and ears, fandisk's fins) must
+  // not come apart at any tet count a game would use.
+  const std::string name = GENERATE(as<std::string>{}, "spot.obj", "fandisk.obj");
+  const auto surface = load(std::string(FRACTURE_ASSETS_DIR) + "/" + name);
+  for (const int target : {1000, 1700, 3000, 5000, 9000, 16000, 28000, 50000}) {
+    auto mesh = fracture::tetrahedralize_to(surface, target);
+    REQUIRE(mesh.ok());
+    INFO(name << " at " << target << " target tets: " << mesh->num_tets() << " tets");
+    CHECK(fracture::face_connected_components(mesh.value()) == 1);
+  }
+}
+
 TEST_CASE("A cube whose faces fall on lattice planes keeps its volume", "[mesh][tetrahedralize]") {
   fracture::TetrahedralizeSettings settings;
   settings.cell_size = 0.125;

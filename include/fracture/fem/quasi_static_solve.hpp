@@ -133,6 +133,251 @@ Status preconditioned_cg(Apply&& apply, const LinearSolver<Scalar>& M, const Eig
 
 }  // namespace detail
 
+namespace detail {
+
+// The load and settings solve_impact is given, checked.
+template <class Scalar>
+Status check_solve_inputs(const PreparedBody<Scalar>& body, const NodalLoad<Scalar>& load, const SolveSettings& settings) {
+  const int N = body.mesh.num_nodes();
+  if (load.forces.rows() != N) return Error{ErrorCode::InvalidArgument, "solve_impact: forces must be #N by 3 (" + std::to_string(N) + " nodes)"};
+  if (!load.forces.allFinite()) return Error{ErrorCode::NonFiniteValue, "solve_impact: forces contain NaN or Inf"};
+  if (!(settings.tolerance > 0) || !(settings.max_iterations >= 1) || !(settings.inner_tolerance > 0) || !(settings.max_inner_iterations >= 1))
+    return Error{ErrorCode::InvalidArgument, "solve_impact: tolerances must be > 0 and iteration caps >= 1"};
+  const Eigen::Matrix3d Q = settings.body_rotation;
+  if (!Q.allFinite() || (Q.transpose() * Q - Eigen::Matrix3d::Identity()).norm() > 1e-9 || Q.determinant() < 0)
+    return Error{ErrorCode::InvalidArgument, "solve_impact: body_rotation is not a rotation matrix"};
+  if (load.fixed_displacements.size() != 0 &&
+      (load.fixed_displacements.rows() != static_cast<Eigen::Index>(load.fixed_nodes.size()) || load.fixed_nodes.empty()))
+    return Error{ErrorCode::InvalidArgument, "solve_impact: fixed_displacements must be #fixed by 3"};
+  if (load.fixed_displacements.size() != 0 && !load.fixed_displacements.allFinite())
+    return Error{ErrorCode::NonFiniteValue, "solve_impact: fixed_displacements contain NaN or Inf"};
+  return {};
+}
+
+// The system of the solve: the body's support, or one assembled and factored for the load's
+// fixed nodes (into `local`; its time in sol.ms_system).
+template <class Scalar>
+Result<const ConstrainedSystem<Scalar>*> system_for(const PreparedBody<Scalar>& body, const NodalLoad<Scalar>& load, ConstrainedSystem<Scalar>& local,
+                                                    ImpactSolution<Scalar>& sol) {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  const auto& mesh = body.mesh;
+  const int N = mesh.num_nodes();
+  if (load.fixed_nodes.empty()) {
+    if (!body.system.factored())
+      return Error{ErrorCode::InvalidArgument, "solve_impact: the body was prepared without factorization; give fixed nodes"};
+    return &body.system;
+  }
+  for (const int i : load.fixed_nodes)
+    if (i < 0 || i >= N)
+      return Error{ErrorCode::IndexOutOfRange, "solve_impact: fixed node " + std::to_string(i) + " outside [0, " + std::to_string(N) + ")"};
+  // At least three non-collinear fixed nodes, or rigid modes remain.
+  bool spread = false;
+  const Vector3 x0 = mesh.nodes.row(load.fixed_nodes[0]).transpose();
+  int far = load.fixed_nodes[0];
+  for (const int i : load.fixed_nodes)
+    if ((mesh.nodes.row(i).transpose() - x0).squaredNorm() > (mesh.nodes.row(far).transpose() - x0).squaredNorm()) far = i;
+  const Vector3 e = mesh.nodes.row(far).transpose() - x0;
+  for (const int i : load.fixed_nodes)
+    if (e.cross(Vector3(mesh.nodes.row(i).transpose() - x0)).norm() > Scalar(1e-9) * e.squaredNorm()) {
+      spread = true;
+      break;
+    }
+  if (!spread)
+    return Error{ErrorCode::InvalidArgument, "solve_impact: the fixed nodes must include at least three non-collinear nodes (" +
+                                                 std::to_string(load.fixed_nodes.size()) + " given)"};
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<ConstrainedSystem<Scalar>> built =
+      make_constrained_system(mesh, body.elements, make_fixed_dof_map<Scalar>(N, load.fixed_nodes), body.solver_settings, true);
+  if (!built) return built.error();
+  local = std::move(built.value());
+  sol.ms_system = elapsed_ms(t0);
+  return &local;
+}
+
+// The start: the rest shape rigidly rotated by Q about the centre of mass (prescribed nodes
+// displaced first). The state is the displacement u = x - X, which keeps small strains precise.
+template <class Scalar>
+NodalMatrix<Scalar> starting_displacements(const PreparedBody<Scalar>& body, const NodalLoad<Scalar>& load, const Eigen::Matrix<Scalar, 3, 3>& Q) {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  const int N = body.mesh.num_nodes();
+  const Vector3 c = body.mass.center;
+  NodalMatrix<Scalar> u = NodalMatrix<Scalar>::Zero(N, 3);
+  for (std::size_t k = 0; k < load.fixed_nodes.size() && load.fixed_displacements.size() != 0; ++k)
+    u.row(load.fixed_nodes[k]) = load.fixed_displacements.row(static_cast<Eigen::Index>(k));
+  if (!Q.isIdentity(Scalar(0)))
+    for (int i = 0; i < N; ++i) {
+      const Vector3 X = body.mesh.nodes.row(i).transpose();
+      u.row(i) = (c + Q * (X + Vector3(u.row(i).transpose()) - c) - X).transpose();
+    }
+  return u;
+}
+
+// One solve's state, from the start to the converged displacements, and its two methods.
+template <class Scalar>
+struct ImpactSolve {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  const PreparedBody<Scalar>& body;
+  const NodalLoad<Scalar>& load;
+  const SolveSettings& settings;
+  const ConstrainedSystem<Scalar>& system;
+  const Matrix3 Q;
+  const bool rigid_start;  // nothing prescribed: f_int = 0 and R_e = Q exactly at the start
+  Frame<Scalar> frame;
+  NodalMatrix<Scalar> u, fint;
+  Vector b, delta, bf;
+  ImpactSolution<Scalar>& sol;
+
+  ImpactSolve(const PreparedBody<Scalar>& body_, const NodalLoad<Scalar>& load_, const SolveSettings& settings_,
+              const ConstrainedSystem<Scalar>& system_, ImpactSolution<Scalar>& sol_)
+      : body(body_),
+        load(load_),
+        settings(settings_),
+        system(system_),
+        Q(settings_.body_rotation.template cast<Scalar>()),
+        rigid_start(load_.fixed_displacements.size() == 0),
+        frame{&system_.dofs, settings_.mode == SolveMode::Corotational ? Q : Matrix3::Identity()},
+        u(starting_displacements(body_, load_, Q)),
+        sol(sol_) {
+    frame.gather(load.forces, bf);
+  }
+
+  double relative_residual() {
+    frame.gather(load.forces - fint, b);
+    const Scalar fnorm = bf.norm();
+    return fnorm > 0 ? static_cast<double>(b.norm() / fnorm) : static_cast<double>(b.norm());
+  }
+
+  // Linear: one solve K0 u = f.
+  Status linear() {
+    const auto& mesh = body.mesh;
+    const int T = mesh.num_tets();
+    if (rigid_start && Q.isIdentity(Scalar(0))) {
+      b = bf;  // u = 0 (no pose, nothing prescribed): f_int = 0 exactly, the right-hand side is the load
+    } else {
+      elastic_forces(mesh, body.elements, u, nullptr, fint);
+      frame.gather(load.forces - fint, b);
+    }
+    if (Status s = system.solver->solve(b, delta); !s) return s;
+    sol.last_step = static_cast<double>(frame.scatter_add(delta, u));
+    sol.iterations = 1;
+    sol.converged = true;
+    sol.rotations.assign(static_cast<std::size_t>(T), Matrix3::Identity());
+    if (settings.compute_residual) {
+      sol.inverted_count = elastic_forces(mesh, body.elements, u, nullptr, fint, &sol.inverted);
+      sol.residual = relative_residual();
+    } else {
+      sol.inverted.assign(static_cast<std::size_t>(T), 0);
+      for (int t = 0; t < T; ++t)
+        if (!((body.elements.displacement_gradient(mesh, t, u) + Matrix3::Identity()).determinant() > 0))
+          sol.inverted[static_cast<std::size_t>(t)] = 1, ++sol.inverted_count;
+    }
+    return {};
+  }
+
+  // Corotational: the fixed-point iterations x_{k+1} = x_k + K'_k^-1 (f_ext - f_int(x_k)).
+  Status corotational() {
+    const auto& mesh = body.mesh;
+    const int T = mesh.num_tets(), N = mesh.num_nodes();
+    // State after each iteration: u_k, its rotations R_k and f_int(u_k), from one fused pass.
+    if (rigid_start) {
+      sol.rotations.assign(static_cast<std::size_t>(T), Q);
+      sol.inverted.assign(static_cast<std::size_t>(T), 0);
+      fint.setZero(N, 3);
+    } else {
+      sol.inverted_count = rotations_and_elastic_forces(mesh, body.elements, u, sol.rotations, sol.inverted, fint);
+    }
+    const Scalar step_tol = static_cast<Scalar>(settings.tolerance) * body.size;
+    for (int k = 1; k <= settings.max_iterations; ++k) {
+      frame.gather(load.forces - fint, b);
+      if (k == 1 && rigid_start) {
+        if (Status s = system.solver->solve(b, delta); !s) return s;  // K'_0 = K0 exactly
+      } else if (Status s = inner_solve(); !s) {
+        return s;
+      }
+      sol.last_step = static_cast<double>(frame.scatter_add(delta, u));
+      sol.iterations = k;
+      if (!u.allFinite()) return Error{ErrorCode::NonFiniteValue, "solve_impact: corotational iterations diverged (non-finite positions)"};
+      sol.inverted_count = rotations_and_elastic_forces(mesh, body.elements, u, sol.rotations, sol.inverted, fint);
+      if (static_cast<Scalar>(sol.last_step) <= step_tol) {
+        sol.converged = true;
+        break;
+      }
+    }
+    sol.residual = relative_residual();  // f_int(u) of the last pass: no extra cost
+    return {};
+  }
+
+ private:
+  std::vector<Matrix3> relative_;                       // Q^T R_e: the rotations in the frame of the unknowns
+  typename ConstrainedSystem<Scalar>::SparseMatrix K_;  // K' in the frame of the unknowns
+  std::unique_ptr<LinearSolver<Scalar>> refactor_;
+  NodalMatrix<Scalar> work_, work_out_;
+
+  // K' of the current rotations, values only, into the fixed pattern.
+  void assemble() {
+    const int T = body.mesh.num_tets();
+    const bool rest_frame = Q.isIdentity(Scalar(0));
+    if (!rest_frame) {
+      relative_.resize(static_cast<std::size_t>(T));
+      for (int t = 0; t < T; ++t) relative_[static_cast<std::size_t>(t)] = Q.transpose() * sol.rotations[static_cast<std::size_t>(t)];
+    }
+    if (K_.nonZeros() == 0) K_ = system.assembler.pattern();
+    system.assembler.assemble(body.mesh, body.elements, system.dofs, rest_frame ? &sol.rotations : &relative_, K_);
+  }
+
+  // delta = K'^-1 b by settings.inner.
+  Status inner_solve() {
+    const auto* iterative = dynamic_cast<const PcgSolver<Scalar>*>(system.solver.get());
+    LinearSolveReport rep;
+    if (settings.inner == CorotationalInnerSolve::PcgPrefactored && !iterative) {
+      // CG on K' preconditioned by the factored K0. Most inner solves need one or two products
+      // with K': those are applied matrix-free (stiffness_product, a third of the cost of
+      // assembling); from the third product on K' is assembled (values only, into the fixed
+      // pattern) and applied as a sparse matrix.
+      int products = 0;
+      bool assembled = false;
+      auto apply = [&](const Vector& p, Vector& q) {
+        if (++products > 2 && !assembled) {
+          assemble();
+          assembled = true;
+        }
+        if (assembled) {
+          q.noalias() = K_.template selfadjointView<Eigen::Lower>() * p;
+        } else {
+          work_.setZero(body.mesh.num_nodes(), 3);
+          frame.scatter_add(p, work_);
+          stiffness_product(body.mesh, body.elements, work_, &sol.rotations, work_out_);
+          frame.gather(work_out_, q);
+        }
+      };
+      if (Status s = preconditioned_cg(apply, *system.solver, b, delta, settings.inner_tolerance, settings.max_inner_iterations, rep); !s) return s;
+    } else if (settings.inner == CorotationalInnerSolve::PcgPrefactored) {
+      // The Pcg backend factors nothing: Jacobi-preconditioned CG on the assembled K' (to
+      // inner_tolerance, within the backend's iteration cap) rather than CG nested in CG.
+      assemble();
+      PcgSolver<Scalar> pcg(iterative->settings());
+      if (Status s = pcg.factorize(K_); !s) return s;
+      delta.setZero(b.size());
+      if (Status s = pcg.iterate(b, delta, settings.inner_tolerance, iterative->settings().max_iterations, rep); !s) return s;
+    } else {
+      assemble();
+      if (!refactor_) {
+        Result<std::unique_ptr<LinearSolver<Scalar>>> made = make_linear_solver<Scalar>(body.solver_settings);
+        if (!made) return made.error();
+        refactor_ = std::move(made.value());
+        if (Status s = refactor_->analyze(K_); !s) return s;
+      }
+      if (Status s = refactor_->factorize(K_); !s) return s;
+      if (Status s = refactor_->solve(b, delta, &rep); !s) return s;
+    }
+    sol.inner_iterations += rep.iterations;
+    return {};
+  }
+};
+
+}  // namespace detail
+
 /// Solves f_int(x) = f_ext for the body's displacement under `load` (SPEC §2).
 ///
 /// Supports: load.fixed_nodes empty -> the body's 3-2-1 support and its pre-factored K0 (the load
@@ -159,203 +404,17 @@ Status preconditioned_cg(Apply&& apply, const LinearSolver<Scalar>& M, const Eig
 /// a diverged iteration; the solver's errors.
 template <class Scalar>
 Result<ImpactSolution<Scalar>> solve_impact(const PreparedBody<Scalar>& body, const NodalLoad<Scalar>& load, const SolveSettings& settings = {}) {
-  using Clock = std::chrono::steady_clock;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   try {
-    const auto t_start = Clock::now();
-    const auto& mesh = body.mesh;
-    const int N = mesh.num_nodes(), T = mesh.num_tets();
-    if (load.forces.rows() != N) return Error{ErrorCode::InvalidArgument, "solve_impact: forces must be #N by 3 (" + std::to_string(N) + " nodes)"};
-    if (!load.forces.allFinite()) return Error{ErrorCode::NonFiniteValue, "solve_impact: forces contain NaN or Inf"};
-    if (!(settings.tolerance > 0) || !(settings.max_iterations >= 1) || !(settings.inner_tolerance > 0) || !(settings.max_inner_iterations >= 1))
-      return Error{ErrorCode::InvalidArgument, "solve_impact: tolerances must be > 0 and iteration caps >= 1"};
-    const Eigen::Matrix3d Qd = settings.body_rotation;
-    if (!Qd.allFinite() || (Qd.transpose() * Qd - Eigen::Matrix3d::Identity()).norm() > 1e-9 || Qd.determinant() < 0)
-      return Error{ErrorCode::InvalidArgument, "solve_impact: body_rotation is not a rotation matrix"};
-    const Matrix3 Q = Qd.template cast<Scalar>();
-    if (load.fixed_displacements.size() != 0 &&
-        (load.fixed_displacements.rows() != static_cast<Eigen::Index>(load.fixed_nodes.size()) || load.fixed_nodes.empty()))
-      return Error{ErrorCode::InvalidArgument, "solve_impact: fixed_displacements must be #fixed by 3"};
-    if (load.fixed_displacements.size() != 0 && !load.fixed_displacements.allFinite())
-      return Error{ErrorCode::NonFiniteValue, "solve_impact: fixed_displacements contain NaN or Inf"};
-
+    const auto t_start = std::chrono::steady_clock::now();
+    if (Status s = detail::check_solve_inputs(body, load, settings); !s) return s.error();
     ImpactSolution<Scalar> sol;
     sol.mode = settings.mode;
-
-    // The system: the body's support, or one for these fixed nodes.
-    const ConstrainedSystem<Scalar>* system = &body.system;
     ConstrainedSystem<Scalar> local;
-    if (!load.fixed_nodes.empty()) {
-      for (const int i : load.fixed_nodes)
-        if (i < 0 || i >= N)
-          return Error{ErrorCode::IndexOutOfRange, "solve_impact: fixed node " + std::to_string(i) + " outside [0, " + std::to_string(N) + ")"};
-      // At least three non-collinear fixed nodes, or rigid modes remain.
-      bool spread = false;
-      const Vector3 x0 = mesh.nodes.row(load.fixed_nodes[0]).transpose();
-      int far = load.fixed_nodes[0];
-      for (const int i : load.fixed_nodes)
-        if ((mesh.nodes.row(i).transpose() - x0).squaredNorm() > (mesh.nodes.row(far).transpose() - x0).squaredNorm()) far = i;
-      const Vector3 e = mesh.nodes.row(far).transpose() - x0;
-      for (const int i : load.fixed_nodes)
-        if (e.cross(Vector3(mesh.nodes.row(i).transpose() - x0)).norm() > Scalar(1e-9) * e.squaredNorm()) {
-          spread = true;
-          break;
-        }
-      if (!spread)
-        return Error{ErrorCode::InvalidArgument, "solve_impact: the fixed nodes must include at least three non-collinear nodes (" +
-                                                     std::to_string(load.fixed_nodes.size()) + " given)"};
-      const auto t0 = Clock::now();
-      Result<ConstrainedSystem<Scalar>> built =
-          make_constrained_system(mesh, body.elements, make_fixed_dof_map<Scalar>(N, load.fixed_nodes), body.solver_settings, true);
-      if (!built) return built.error();
-      local = std::move(built.value());
-      system = &local;
-      sol.ms_system = detail::elapsed_ms(t0);
-    } else if (!body.system.factored()) {
-      return Error{ErrorCode::InvalidArgument, "solve_impact: the body was prepared without factorization; give fixed nodes"};
-    }
-    const DofMap<Scalar>& dofs = system->dofs;
-
-    // Start: the rest shape rigidly rotated about the centre of mass (prescribed nodes displaced
-    // first). The state is the displacement u = x - X, which keeps small strains precise.
-    const Vector3 c = body.mass.center;
-    NodalMatrix<Scalar> u = NodalMatrix<Scalar>::Zero(N, 3);
-    for (std::size_t k = 0; k < load.fixed_nodes.size() && load.fixed_displacements.size() != 0; ++k)
-      u.row(load.fixed_nodes[k]) = load.fixed_displacements.row(static_cast<Eigen::Index>(k));
-    if (!Q.isIdentity(Scalar(0)))
-      for (int i = 0; i < N; ++i) {
-        const Vector3 X = mesh.nodes.row(i).transpose();
-        u.row(i) = (c + Q * (X + Vector3(u.row(i).transpose()) - c) - X).transpose();
-      }
-    const bool rigid_start = load.fixed_displacements.size() == 0;
-
-    const bool corot = settings.mode == SolveMode::Corotational;
-    detail::Frame<Scalar> frame{&dofs, corot ? Q : Matrix3::Identity()};
-    Vector b, delta, bf;
-    NodalMatrix<Scalar> fint;
-    frame.gather(load.forces, bf);
-    const Scalar fnorm = bf.norm();
-    const Scalar step_tol = static_cast<Scalar>(settings.tolerance) * body.size;
-    auto relative_residual = [&]() {
-      frame.gather(load.forces - fint, b);
-      return fnorm > 0 ? static_cast<double>(b.norm() / fnorm) : static_cast<double>(b.norm());
-    };
-
-    if (!corot) {
-      // u = 0 (no pose, nothing prescribed): f_int = 0 exactly, the right-hand side is the load.
-      if (rigid_start && Q.isIdentity(Scalar(0))) {
-        b = bf;
-      } else {
-        elastic_forces(mesh, body.elements, u, nullptr, fint);
-        frame.gather(load.forces - fint, b);
-      }
-      if (Status s = system->solver->solve(b, delta); !s) return s.error();
-      sol.last_step = static_cast<double>(frame.scatter_add(delta, u));
-      sol.iterations = 1;
-      sol.converged = true;
-      sol.rotations.assign(static_cast<std::size_t>(T), Matrix3::Identity());
-      if (settings.compute_residual) {
-        sol.inverted_count = elastic_forces(mesh, body.elements, u, nullptr, fint, &sol.inverted);
-        sol.residual = relative_residual();
-      } else {
-        sol.inverted.assign(static_cast<std::size_t>(T), 0);
-        for (int t = 0; t < T; ++t)
-          if (!((body.elements.displacement_gradient(mesh, t, u) + Matrix3::Identity()).determinant() > 0))
-            sol.inverted[static_cast<std::size_t>(t)] = 1, ++sol.inverted_count;
-      }
-    } else {
-      // State after each iteration: u_k, its rotations R_k and f_int(u_k), from one fused pass.
-      if (rigid_start) {
-        // A rigid start: R_e = Q and f_int = 0 exactly.
-        sol.rotations.assign(static_cast<std::size_t>(T), Q);
-        sol.inverted.assign(static_cast<std::size_t>(T), 0);
-        fint.setZero(N, 3);
-      } else {
-        sol.inverted_count = rotations_and_elastic_forces(mesh, body.elements, u, sol.rotations, sol.inverted, fint);
-      }
-      const bool rest_frame = Q.isIdentity(Scalar(0));
-      std::vector<Matrix3> relative;                       // Q^T R_e: the rotations in the frame of the unknowns
-      typename ConstrainedSystem<Scalar>::SparseMatrix K;  // K' in the frame of the unknowns
-      std::unique_ptr<LinearSolver<Scalar>> refactor;
-      NodalMatrix<Scalar> work, work_out;
-      for (int k = 1; k <= settings.max_iterations; ++k) {
-        frame.gather(load.forces - fint, b);
-        if (k == 1 && rigid_start) {
-          if (Status s = system->solver->solve(b, delta); !s) return s.error();  // K'_0 = K0 exactly
-        } else {
-          const auto* iterative = dynamic_cast<const PcgSolver<Scalar>*>(system->solver.get());
-          auto assemble = [&] {
-            if (!rest_frame) {
-              relative.resize(static_cast<std::size_t>(T));
-              for (int t = 0; t < T; ++t) relative[static_cast<std::size_t>(t)] = Q.transpose() * sol.rotations[static_cast<std::size_t>(t)];
-            }
-            if (K.nonZeros() == 0) K = system->assembler.pattern();
-            system->assembler.assemble(mesh, body.elements, dofs, rest_frame ? &sol.rotations : &relative, K);
-          };
-          if (settings.inner == CorotationalInnerSolve::PcgPrefactored && !iterative) {
-            // CG on K' preconditioned by the factored K0. Most inner solves need one or two
-            // products with K': those are applied matrix-free (stiffness_product, a third of the
-            // cost of assembling); from the third product on K' is assembled (values only, into
-            // the fixed pattern) and applied as a sparse matrix.
-            int products = 0;
-            bool assembled = false;
-            auto apply = [&](const Vector& p, Vector& q) {
-              if (++products > 2 && !assembled) {
-                assemble();
-                assembled = true;
-              }
-              if (assembled) {
-                q.noalias() = K.template selfadjointView<Eigen::Lower>() * p;
-              } else {
-                work.setZero(N, 3);
-                frame.scatter_add(p, work);
-                stiffness_product(mesh, body.elements, work, &sol.rotations, work_out);
-                frame.gather(work_out, q);
-              }
-            };
-            LinearSolveReport rep;
-            if (Status s = detail::preconditioned_cg(apply, *system->solver, b, delta, settings.inner_tolerance, settings.max_inner_iterations, rep);
-                !s)
-              return s.error();
-            sol.inner_iterations += rep.iterations;
-          } else if (settings.inner == CorotationalInnerSolve::PcgPrefactored) {
-            // The Pcg backend factors nothing: Jacobi-preconditioned CG on the assembled K' (to
-            // inner_tolerance, within the backend's iteration cap) rather than CG nested in CG.
-            assemble();
-            PcgSolver<Scalar> pcg(iterative->settings());
-            if (Status s = pcg.factorize(K); !s) return s.error();
-            delta.setZero(b.size());
-            LinearSolveReport rep;
-            if (Status s = pcg.iterate(b, delta, settings.inner_tolerance, iterative->settings().max_iterations, rep); !s) return s.error();
-            sol.inner_iterations += rep.iterations;
-          } else {
-            assemble();
-            if (!refactor) {
-              Result<std::unique_ptr<LinearSolver<Scalar>>> made = make_linear_solver<Scalar>(body.solver_settings);
-              if (!made) return made.error();
-              refactor = std::move(made.value());
-              if (Status s = refactor->analyze(K); !s) return s.error();
-            }
-            if (Status s = refactor->factorize(K); !s) return s.error();
-            LinearSolveReport rep;
-            if (Status s = refactor->solve(b, delta, &rep); !s) return s.error();
-            sol.inner_iterations += rep.iterations;
-          }
-        }
-        sol.last_step = static_cast<double>(frame.scatter_add(delta, u));
-        sol.iterations = k;
-        if (!u.allFinite()) return Error{ErrorCode::NonFiniteValue, "solve_impact: corotational iterations diverged (non-finite positions)"};
-        sol.inverted_count = rotations_and_elastic_forces(mesh, body.elements, u, sol.rotations, sol.inverted, fint);
-        if (static_cast<Scalar>(sol.last_step) <= step_tol) {
-          sol.converged = true;
-          break;
-        }
-      }
-      sol.residual = relative_residual();  // f_int(u) of the last pass: no extra cost
-    }
-    sol.displacements = std::move(u);
+    Result<const ConstrainedSystem<Scalar>*> system = detail::system_for(body, load, local, sol);
+    if (!system) return system.error();
+    detail::ImpactSolve<Scalar> solve(body, load, settings, *system.value(), sol);
+    if (Status s = settings.mode == SolveMode::Corotational ? solve.corotational() : solve.linear(); !s) return s.error();
+    sol.displacements = std::move(solve.u);
     sol.ms_total = detail::elapsed_ms(t_start);
     return sol;
   } catch (const std::bad_alloc&) {
