@@ -7,6 +7,7 @@
 
 #include "fem/box_mesh.hpp"
 #include "fracture/energy/cap_strain_energy.hpp"
+#include "fracture/energy/kinetic_energy_share.hpp"
 #include "fracture/energy/strain_energy.hpp"
 #include "fracture/fem/hertz_contact.hpp"
 #include "fracture/fem/impact_load.hpp"
@@ -39,6 +40,13 @@ TEST_CASE("Hertz contact time matches the integrated Hertz impact", "[fem][hertz
   CHECK(reduced_mass(2.0, std::numeric_limits<double>::infinity()) == 2.0);
   CHECK(reduced_mass(2.0, 2.0) == 1.0);
   CHECK(hertz_contact_radius(100.0, 0.01, 1e10) == Approx(std::cbrt(3 * 100.0 * 0.01 / 4e10)));
+  // The energy cap's share: by compliance; all of it against a rigid or unknown counterpart.
+  const Material glass = materials::glass(), pmma = materials::pmma();
+  CHECK(kinetic_energy_share(10.0, glass, std::nullopt) == 10.0);
+  CHECK(kinetic_energy_share(10.0, glass, glass) == Approx(5.0).epsilon(1e-15));
+  const double c_glass = (1 - 0.23 * 0.23) / 69e9, c_pmma = (1 - 0.37 * 0.37) / 3e9;
+  CHECK(kinetic_energy_share(10.0, glass, pmma) == Approx(10.0 * c_glass / (c_glass + c_pmma)).epsilon(1e-12));
+  CHECK(kinetic_energy_share(10.0, glass, pmma) + kinetic_energy_share(10.0, pmma, glass) == Approx(10.0).epsilon(1e-12));
 }
 
 TEST_CASE("patch load keeps force and moment exactly and reaches several nodes", "[fem][impact_load]") {

@@ -9,12 +9,13 @@
 
 namespace fracture {
 
+/// A body's contact compliance (1 - nu^2) / E (1/Pa); 0 for E = +infinity (rigid).
+inline double hertz_compliance(double E, double nu) { return std::isinf(E) ? 0.0 : (1 - nu * nu) / E; }
+
 /// Effective contact modulus E* = ((1 - nu1^2)/E1 + (1 - nu2^2)/E2)^-1 (Pa). E2 = +infinity is a
 /// rigid counterpart (its term vanishes).
 inline double hertz_effective_modulus(double E1, double nu1, double E2, double nu2) {
-  const double c1 = (1 - nu1 * nu1) / E1;
-  const double c2 = std::isinf(E2) ? 0.0 : (1 - nu2 * nu2) / E2;
-  return 1 / (c1 + c2);
+  return 1 / (hertz_compliance(E1, nu1) + hertz_compliance(E2, nu2));
 }
 
 /// Effective radius of curvature R* = (1/R1 + 1/R2)^-1 (m); an infinite radius is a flat surface.

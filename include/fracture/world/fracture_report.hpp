@@ -34,7 +34,7 @@ struct PieceBody {
 struct FractureTimings {
   double prepare = 0;                                      ///< lazy preparation of a piece hit for the first time (0 if it was ready)
   double load = 0;                                         ///< contact load (make_impact_load)
-  double solve = 0;                                        ///< quasi-static solve and strain energy
+  double solve = 0;                                        ///< quasi-static solve, strain energy and its material-length average
   double points = 0, split = 0, pieces = 0, velocity = 0;  ///< fracture_body's phases
   double shapes = 0;                                       ///< collision hulls of the pieces (piece_shape)
   double pipeline = 0;                                     ///< all of the worker's part

@@ -37,6 +37,7 @@
 #include "fracture/break_body.hpp"
 #include "fracture/detail/compiled_lib.hpp"
 #include "fracture/detail/timing.hpp"
+#include "fracture/energy/kinetic_energy_share.hpp"
 #include "fracture/executor.hpp"
 #include "fracture/fem/impact_load.hpp"
 #include "fracture/fem/mass_properties.hpp"
@@ -841,11 +842,8 @@ FRACTURE_INLINE ImpactInput FractureSystem::impact_input(Candidate& c, const Bre
     const Vec3 v_now = o ? o->linear_velocity : Vec3(c.other_v0 - c.impulse * c.other_inverse_mass);
     other_loss = 0.5 / c.other_inverse_mass * (c.other_v0.squaredNorm() - v_now.squaredNorm());
   }
-  // The strain energy is shared by the two bodies as their compliances (1 - nu^2) / E (Hertz).
   const std::optional<Material> other_material = material_of(c.other);
-  const double mine = (1 - b.material.poisson_ratio * b.material.poisson_ratio) / b.material.youngs_modulus;
-  const double theirs = other_material ? (1 - other_material->poisson_ratio * other_material->poisson_ratio) / other_material->youngs_modulus : 0;
-  removed = (own_loss + other_loss) * mine / (mine + theirs);
+  removed = kinetic_energy_share(own_loss + other_loss, b.material, other_material);
 
   const Eigen::Matrix3d R = b.frame.rest_to_world(state);
   ImpactInput in;
@@ -1088,7 +1086,7 @@ FRACTURE_INLINE void FractureSystem::swap(InFlight& f) {
   event.points_budget_reached = r.points_budget_reached;
   event.hash = broken.hash;
   event.ms.load = broken.ms.load;
-  event.ms.solve = broken.ms.solve;
+  event.ms.solve = broken.ms.solve + broken.ms.average;
   event.ms.points = broken.ms.points;
   event.ms.split = broken.ms.split;
   event.ms.pieces = broken.ms.pieces;
