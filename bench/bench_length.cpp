@@ -11,11 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/json_line.hpp"
+#include "fracture/detail/statistics.hpp"
 #include "fracture/break_body.hpp"
 #include "fracture/fem/material.hpp"
 #include "fracture/fem/prepared_body.hpp"
@@ -23,21 +23,6 @@
 #include "fracture/mesh/tetrahedralize.hpp"
 
 namespace {
-
-template <class T>
-std::vector<T> parse_list(const std::string& text) {
-  std::vector<T> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(static_cast<T>(std::stod(item)));
-  return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // The hit of a drop from `height`: the body meets rigid ground at `point` (the same point for
 // every mesh: the input surface's lowest vertex) at sqrt(2 g h), which stops it (the impulse
@@ -66,7 +51,8 @@ struct Row {
 
 int main(int argc, char** argv) {
   std::string mesh_path = std::string(FRACTURE_ASSETS_DIR) + "/spot.obj", material_name = "glass";
-  std::string targets_arg = "5000,10000,20000,40000", lengths_arg = "0,0.03,0.06";
+  std::vector<int> targets = {5000, 10000, 20000, 40000};
+  std::vector<double> lengths = {0, 0.03, 0.06};
   double size = 0.5, height = 5, toughness = 0;
   int seeds = 5;
   std::string csv_path;
@@ -75,14 +61,12 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "Largest extent of the body (m)");
   app.add_option("--material", material_name, "Material preset");
   app.add_option("--height", height, "Drop height whose impact speed is used (m)");
-  app.add_option("--targets", targets_arg, "Target tet counts, comma-separated");
-  app.add_option("--lengths", lengths_arg, "Material lengths (m), comma-separated; 0: none");
+  app.add_option("--targets", targets, "Target tet counts, comma-separated")->delimiter(',');
+  app.add_option("--lengths", lengths, "Material lengths (m), comma-separated; 0: none")->delimiter(',');
   app.add_option("--Gc", toughness, "Fracture toughness (J/m^2); 0: the material's");
   app.add_option("--seeds", seeds, "Fracture seeds per mesh and length");
   app.add_option("--csv", csv_path, "Append one row per mesh and length to this CSV file (header written when it is new)");
   CLI11_PARSE(app, argc, argv);
-  const std::vector<int> targets = parse_list<int>(targets_arg);
-  const std::vector<double> lengths = parse_list<double>(lengths_arg);
   fracture::Result<fracture::Material> material = fracture::material_by_name(material_name);
   fracture::Result<fracture::TriMesh<double>> surface = fracture::read_obj(mesh_path);
   if (!material || !surface || targets.empty() || lengths.empty() || seeds < 1 || !(size > 0) || !(height > 0)) {
@@ -144,9 +128,9 @@ int main(int argc, char** argv) {
         points.push_back(broken->result.points);
         average_ms.push_back(broken->ms.average);
       }
-      row.points = median(points);
-      row.pieces = median(pieces);
-      row.average_ms = median(average_ms);
+      row.points = fracture::detail::median(points);
+      row.pieces = fracture::detail::median(pieces);
+      row.average_ms = fracture::detail::median(average_ms);
       rows.push_back(row);
       std::printf("%8d %9.4g %9.4g %12.4g %12.4g %9.4g %9.4g %8.1f %8.1f %10.3f%s\n", row.tets, row.length, row.mesh_length, row.stress * 1e-6,
                   row.local_stress * 1e-6, row.energy, row.source, row.points, row.pieces, row.average_ms,
